@@ -173,10 +173,13 @@ def test_reference_accumulator(ref):
     assert f["useful_volume"] == pytest.approx(0.0141090, rel=1e-5)  # 0.182126 - 0.168017
     assert f["gas_volume_required"] == pytest.approx(0.1821255 / 0.85, rel=1e-6)  # V0 = V1/0.85 = 214.27 l
     assert f["precharge"] == pytest.approx(f["p_min"] - 5e5)  # p0 = p1 - 5 bar
-    # oil at p_max from the precharge state: 1 - (p0/p2)^(1/n) = 0.096934 of the gas
+    # oil at the relief's full-open pressure p_rv = p_max (1 + 0.03 + 0.05) = 345.6 bar from the
+    # precharge state: 1 - (p0/p_rv)^(1/n) = 0.136627 of the gas (0.096934 at p_max itself)
     p0 = f["p_min"] - 5e5 + 101325.0
-    assert f["oil_fraction"] == pytest.approx(1 - (p0 / p2) ** (1 / n), rel=1e-12)
-    assert f["oil_fraction"] == pytest.approx(0.0969338, rel=1e-6)
+    p_rv = 1.08 * (p2 - 101325.0) + 101325.0
+    assert f["relief_full_pressure"] == pytest.approx(1.08 * f["p_max"], rel=1e-12)
+    assert f["oil_fraction"] == pytest.approx(1 - (p0 / p_rv) ** (1 / n), rel=1e-12)
+    assert f["oil_fraction"] == pytest.approx(0.1366268, rel=1e-6)
     assert f["oil_volume_max"] == pytest.approx(f["gas_volume"] * f["oil_fraction"], rel=1e-12)
     assert f["gas_volume"] >= f["gas_volume_required"] and f["piston_volume"] >= f["oil_volume_max"]
 

@@ -155,6 +155,34 @@ def test_piston_stop_conserves_mass(est):
     assert any(not c["passed"] and c["id"] == "sim.accumulator.piston_stop" for c in criteria(r, est.requirements))
 
 
+def test_payout_piston_stop_below_the_relief(est):
+    """Paying out at full speed the motors pump the load's energy into the ring until the relief
+    opens.  A piston that holds the oil up to p_max (the rule before the relief's pressure
+    counted) but not up to the relief's full-open pressure reaches its full-oil stop first: the
+    criterion fails on the pay-out.  The piston the static rule accumulator.oil_volume sizes
+    (the oil at the relief's full-open pressure) stays off its stop (test_good_runs_pass)."""
+    import dataclasses
+
+    from winchopt import accumulator as acc
+    from winchopt.dynamics import params as P
+
+    orig = P.params_from_estimate
+    p = orig(est)
+    at_p_max = p.gas_volume * acc.oil_fraction(acc.absolute(p.precharge), acc.absolute(p.p_max), p.polytropic_exponent)
+    at_relief = p.gas_volume * acc.oil_fraction(acc.absolute(p.precharge), acc.absolute(p.relief_full), p.polytropic_exponent)
+    assert at_relief > 1.05 * at_p_max and p.piston_volume >= at_relief  # the installed piston holds it
+    try:
+        sim.params_from_estimate = lambda e, s=None: dataclasses.replace(orig(e, s), piston_volume=1.01 * at_p_max)
+        # the verification's 10 s at full speed: the ring reaches the relief (3 s do not)
+        r = sim.simulate(est, "payout", start=2.0, initial="operating", hold=10.0, settings=ModelSettings(payout_length=700.0))
+    finally:
+        sim.params_from_estimate = orig
+    assert r.metrics["ring_pressure_max"] > p.relief_cracking
+    assert r.metrics["piston_stop_time"] > 1.0
+    bad = [c for c in criteria(r, est.requirements) if not c["passed"]]
+    assert [c["id"] for c in bad] == ["sim.accumulator.piston_stop"] and "end stop" in bad[0]["message"]
+
+
 # --- every criterion fails somewhere ---------------------------------------------------------
 class _Fake:
     """A run's metrics with one figure moved past its limit (the criteria read only metrics,
@@ -171,7 +199,8 @@ def runs(est):
 
     full = ModelSettings(pump_setpoint=params_from_estimate(est).p_max)  # the pump holds p_max: no stall
     return {"ahc": _ahc(est, mru=False), "hoist": sim.simulate(est, "hoist", start=2.0, initial="operating", hold=3.0, settings=full),
-            "payout": sim.simulate(est, "payout", start=2.0, initial="operating", hold=3.0,
+            # the verification's 10 s hold: the ring reaches the relief and the piston stays off its stop
+            "payout": sim.simulate(est, "payout", start=2.0, initial="operating", hold=10.0,
                                    settings=ModelSettings(payout_length=700.0))}
 
 
@@ -188,6 +217,7 @@ def test_good_runs_pass(runs, est):
     ("payout", "sim.ring_pressure.max", lambda m, p: {"ring_pressure_max": p.relief_full + 1e5}),
     ("ahc", "sim.relief.energy", lambda m, p: {"relief_energy_fraction": 0.021}),
     ("hoist", "sim.accumulator.piston_stop", lambda m, p: {"piston_stop_time": 0.01}),
+    ("payout", "sim.accumulator.piston_stop", lambda m, p: {"piston_stop_time": 0.01}),
     ("ahc", "sim.rope.slack", lambda m, p: {"tension_min": 0.04 * p.payload_weight}),
     ("payout", "sim.motor.cavitation", lambda m, p: {"motor_port_pressure_min_abs": 0.7e5}),
     ("ahc", "sim.ahc.efficiency", lambda m, p: {"compensation_efficiency": 0.899}),

@@ -302,9 +302,12 @@ def winch_figures(req: Requirements, rules, practice, x: DesignVars, *, rope_v: 
         gas_volume=x.gas_volume,
         piston_volume=x.piston_volume,
     )
-    # oil in the bank at p_max: the installed gas (at the precharge) compressed to p_max; it
-    # must fit in the piston accumulators (gas bottles hold gas only)
-    f["oil_fraction"] = acc.oil_fraction(acc.absolute(f["precharge"]), p2a, n)
+    # oil in the bank at the relief's full-open pressure: the installed gas (at the precharge)
+    # compressed to it; it must fit in the piston accumulators (gas bottles hold gas only).
+    # Paying out at full speed the motors pump the load's energy into the ring until the relief
+    # takes it: the piston must not reach its full-oil stop first (docs/static-model.md#accumulator)
+    f["relief_full_pressure"] = x.p_max * (1.0 + practice.value("relief_margin") + practice.value("relief_full_open"))
+    f["oil_fraction"] = acc.oil_fraction(acc.absolute(f["precharge"]), acc.absolute(f["relief_full_pressure"]), n)
     f["oil_volume_max"] = x.gas_volume * f["oil_fraction"]
     # the pistons deliver the whole motor flow at the wave's peak speed above the pump setting
     f["piston_peak_flow"] = drivetrain.piston_peak_flow(f["line_mass"] * G, v, eta_path, dp_min)

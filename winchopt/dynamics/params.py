@@ -16,6 +16,14 @@ from ..catalog import get_catalog
 from ..requirements import InputError
 
 
+def _practice(name: str) -> float:
+    """A value of the design-practice rule set (catalogs/rules/practice.toml) that the dynamic
+    model shares with the static rules."""
+    from ..catalog import load_rule_set
+
+    return float(load_rule_set("practice").value(name))
+
+
 def _s(default, unit: str, source: str):
     return field(default=default, metadata={"unit": unit, "source": source})
 
@@ -42,8 +50,8 @@ class ModelSettings:
     makeup_cracking: float = _s(1.0e5, "Pa", "assumed: anti-cavitation (make-up) check valve from the return line to the motors' low-pressure port, opening 1 bar below the return pressure, bore of the return tube")
     check_sizing_drop: float = _s(3.0e5, "Pa", "assumed: check valve sized for 3 bar at full pump flow")
     valve_leak_fraction: float = _s(1e-4, "-", "assumed: closed-seat leakage area as a fraction of the full area (keeps the law smooth)")
-    relief_margin: float = _s(0.03, "-", "assumed: relief cracks 3 % above p_max (ISO 4126-style set tolerance) so it never burns the stored energy in normal duty")
-    relief_full_open: float = _s(0.05, "-", "assumed: relief fully open 5 % of p_max above cracking")
+    relief_margin: float = _s(_practice("relief_margin"), "-", "relief cracks 3 % above p_max (ISO 4126-1 set tolerance) so it never burns the stored energy in normal duty; the static rule accumulator.oil_volume's value (catalogs/rules/practice.toml)")
+    relief_full_open: float = _s(_practice("relief_full_open"), "-", "assumed: relief fully open 5 % of p_max above cracking; the static rule accumulator.oil_volume's value (catalogs/rules/practice.toml)")
     relief_sizing_drop: float = _s(10e5, "Pa", "assumed: relief passes the full motor flow 10 bar above its full-open pressure")
     # --- pump (DR pressure controller) ---------------------------------------------------------
     pump_swivel_time: float = _s(0.05, "s", "assumed: DR controller swivel lag, RE 92050 response times of 50-100 ms")

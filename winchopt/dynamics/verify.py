@@ -16,7 +16,9 @@ Criteria (each names the limit and its value; a case checks those that apply to 
 - ring pressure within [p_min, p_max] of the accumulator, tolerance half the DR band (the
   pay-out: at most the relief's full-open pressure, the relief is its brake);
 - relief energy at most RELIEF_ENERGY_LIMIT of the gross energy through the motor (AHC cases);
-- accumulator piston never at an end stop (AHC and hoist cases);
+- accumulator piston never at an end stop (every case: paying out, the motors pump the load's
+  energy into the ring and the relief must open before the piston reaches its full-oil stop;
+  a piston run into its stop at speed is what accumulator makers forbid, docs/sea-state.md);
 - no slack rope: tension at least SLACK_FRACTION of the static hanging weight;
 - motor ports above the minimum inlet pressure (cavitation);
 - compensation efficiency at least the requirement ``ahc_efficiency`` (AHC cases);
@@ -137,10 +139,10 @@ def criteria(res, req) -> list[dict]:
         rows.append(("sim.ring_pressure.max", m["ring_pressure_max"], p.p_max + tol, "<=", bar,
                      f"ring pressure max {{v}} above accumulator p_max {{l}} (tolerance {to_bar(tol):.1f} bar)",
                      f"ring pressure max {{v}} <= accumulator p_max {{l}} (tolerance {to_bar(tol):.1f} bar)", p.p_max))
-    if not (kind == "speed" and res.scenario.name == "payout"):
-        rows.append(("sim.accumulator.piston_stop", m["piston_stop_time"], 0.0, "<=", sec,
-                     f"accumulator piston at an end stop for {{v}} (oil {1e3 * m['accumulator_oil_min']:.1f}..{1e3 * m['accumulator_oil_max']:.1f} l of {1e3 * p.piston_volume:.1f} l)",
-                     f"accumulator piston off its stops (oil {1e3 * m['accumulator_oil_min']:.1f}..{1e3 * m['accumulator_oil_max']:.1f} l of {1e3 * p.piston_volume:.1f} l)", 0.0))
+    # every case: paying out, the relief must open before the piston reaches its full-oil stop
+    rows.append(("sim.accumulator.piston_stop", m["piston_stop_time"], 0.0, "<=", sec,
+                 f"accumulator piston at an end stop for {{v}} (oil {1e3 * m['accumulator_oil_min']:.1f}..{1e3 * m['accumulator_oil_max']:.1f} l of {1e3 * p.piston_volume:.1f} l)",
+                 f"accumulator piston off its stops (oil {1e3 * m['accumulator_oil_min']:.1f}..{1e3 * m['accumulator_oil_max']:.1f} l of {1e3 * p.piston_volume:.1f} l)", 0.0))
     w_static = p.payload_weight
     rows.append(("sim.rope.slack", m["tension_min"], SLACK_FRACTION * w_static, ">=", kn,
                  f"slack rope: tension min {{v}} below {{l}} ({100 * SLACK_FRACTION:.0f} % of the hanging weight)",

@@ -159,7 +159,7 @@ _SECTIONS = (
     ("Pipes", ("line_flow", "pressure_min_inner_diameter", "pressure_velocity", "return_min_inner_diameter",
                "return_velocity")),
     ("Accumulator / gas bank", ("eta_path", "precharge", "polytropic_exponent", "heave_energy", "stored_energy_required",
-                                "gas_volume_p1", "gas_volume_p2", "useful_volume", "gas_volume_required", "oil_fraction",
+                                "gas_volume_p1", "gas_volume_p2", "useful_volume", "gas_volume_required", "relief_full_pressure", "oil_fraction",
                                 "oil_volume_max")),
     ("Totals", ("total_mass", "cost")),
 )
