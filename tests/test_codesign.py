@@ -54,7 +54,10 @@ def test_speed_constraint_gradient_matches_central_differences(dynamics):
     fun, variables, u0, jac = dynamics
     for name in ("gas_volume", "ki", "horizon"):
         i = variables.index(name)
-        h = 1e-3
+        # half the efficiency's step: the KS aggregate (rho 200) curves more, and on the 10 t
+        # optimum the speed hardly depends on the gas (-7.3e-6): at 1e-3 the step's truncation
+        # error alone is 4e-4 of it, at 5e-4 1e-5
+        h = 5e-4
         up, um = u0.copy(), u0.copy()
         up[i] += h
         um[i] -= h
@@ -376,25 +379,33 @@ def test_rounded_bank_exchanges_a_bottle_for_a_piston_when_the_oil_no_longer_fit
     assert rounded_bank(optimum, float(optimum.figures["gas_volume"])) is optimum
 
 
-def test_backoff_is_the_one_sided_95_percent_spread_of_the_verification_realisations():
-    from types import SimpleNamespace
+def test_backoff_is_the_one_sided_95_percent_spread():
+    from winchopt.codesign.nlp import backoff_spread
 
-    from winchopt.codesign.nlp import backoff_from_verification
+    # sample standard deviation 0.01 (ddof 1) x 1.645; one value: no spread, no back-off
+    b = backoff_spread({"dyn.ahc.efficiency": [0.93, 0.95, 0.94], "dyn.ring_pressure.min": [0.2]})
+    assert b == {"dyn.ahc.efficiency": pytest.approx(0.01645, rel=1e-9)}
 
-    def case(k, eff, p_lo, p_hi):
-        return {"case": f"sea-{k}", "metrics": {"compensation_efficiency": eff, "ring_pressure_min": p_lo,
-                                                "ring_pressure_max": p_hi}}
 
-    ver = SimpleNamespace(cases=[case(1, 0.93, 284e5, 300e5), case(2, 0.95, 285e5, 302e5), case(3, 0.94, 286e5, 301e5),
-                                 {"case": "hoist", "metrics": {"ring_pressure_min": 200e5}}])
-    p = SimpleNamespace(p_min=285e5, p_max=320e5)
-    b = backoff_from_verification(ver, p)
-    # sample standard deviations 0.01, 1 bar and 1 bar; x 1.645; pressures over the 35 bar band
-    assert b["dyn.ahc.efficiency"] == pytest.approx(0.01645, rel=1e-9)
-    assert b["dyn.ring_pressure.min"] == pytest.approx(1.645 / 35.0, rel=1e-9)
-    assert b["dyn.ring_pressure.max"] == pytest.approx(1.645 / 35.0, rel=1e-9)
-    assert "dyn.motor.speed" not in b
-    assert backoff_from_verification(SimpleNamespace(cases=ver.cases[:1]), p) == {}
+def test_calibration_backoff_is_the_spread_of_the_nlp_constraints(optimum):
+    """The back-offs are the spread of each backed-off constraint as the NLP states it (the
+    efficiency, the KS of the ring-pressure limits) over calibration realisations at the start:
+    the worker processes' values equal each realisation's Function evaluated here."""
+    from winchopt.codesign.nlp import VARIABLES, calibration_backoff, dynamic_function
+
+    seeds = (21, 22, 23)
+    b = calibration_backoff(optimum, seeds=seeds, length=5.0)
+    assert set(b) == {"dyn.ahc.efficiency", "dyn.ring_pressure.min", "dyn.ring_pressure.max"}  # not the motor speed
+    samples = {k: [] for k in b}
+    for seed in seeds:
+        fun, names, *_ = dynamic_function(optimum, seeds=(seed,), length=5.0)
+        out = fun(np.ones(len(VARIABLES)))
+        samples["dyn.ahc.efficiency"].append(float(out[0][0]))
+        for k in ("dyn.ring_pressure.min", "dyn.ring_pressure.max"):
+            samples[k].append(float(out[1][names.index(f"{k}[{seed}]")]))
+    for k, v in samples.items():
+        assert b[k] == pytest.approx(1.645 * float(np.std(v, ddof=1)), rel=1e-12)
+        assert b[k] > 0.0
 
 
 def test_leaf_ordering_is_kept_exactly_when_no_other_leaf_can_be_lighter(optimum):

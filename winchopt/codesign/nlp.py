@@ -23,11 +23,11 @@ trajectory, the verification's criteria (winchopt.dynamics.verify) as smooth max
 sampled path constraint (Kreisselmeier-Steinhauser, KS(g) = g_max + ln(sum exp(rho (g_k -
 g_max)))/rho, an upper bound of max g_k within ln(N)/rho; Kreisselmeier & Steinhauser 1979, IFAC
 Proc. 12(7)), each normalised by its limit: motor speed and speed demand <= the catalogue max;
-ring pressure within [p_min - tol, p_max + tol]; accumulator gate >= GATE_AT_STOP (piston off
-its stops); rope tension >= 5 % of the hanging weight; relief energy <= 2 % of the gross motor
+ring pressure within [p_min - tol, p_max + tol]; the accumulator oil inside the volumes where
+the stop gate is half shut (the verification's GATE_AT_STOP: piston off its stops); rope tension >= 5 % of the hanging weight; relief energy <= 2 % of the gross motor
 energy (energy integrals); compensation efficiency 1 - std(z_p)/rms(z_h) >= the requirement on
 every realisation.  The efficiency and the ring pressure limits keep a back-off on the training
-realisations (backoff_from_verification), so that they hold on realisations not trained on.
+realisations (calibration_backoff), so that they hold on realisations not trained on.
 Objective: the design objective's mass, the accumulator at the bank's mass per litre of gas (its
 bottles), minus a tie-break of 1e-3 x the mean efficiency (the gains and the setting do not enter
 the mass; the tie-break picks the best controller among equal-mass designs).
@@ -146,7 +146,6 @@ def dynamic_function(est, *, seeds=SEEDS, length=LENGTH, settings=None, gains=No
     bound, winchopt.codesign.openloop)."""
     import casadi as ca
 
-    from ..dynamics.metrics import GATE_AT_STOP
     from ..dynamics.model import Gains, build
     from ..dynamics.params import ModelSettings, params_from_estimate
     from ..dynamics.simulate import ENERGY_SCALE
@@ -222,14 +221,22 @@ def dynamic_function(est, *, seeds=SEEDS, length=LENGTH, settings=None, gains=No
             p_ring = row("p_ring", duty)
             ring_min = (hoist_stall_pressure(pk) - p_ring) / band if seed == "hoist" else none
             ring_max = (p_ring - p.p_max - tol) / band if seed == "hoist" else (p_ring - pk.relief_full) / band
-            stop = GATE_AT_STOP - row("accumulator_gate", duty) if seed == "hoist" else none
         else:
             z, zh = row("payload_z", win), row("heave", win)
             mean = ca.sum2(z) / len(win)
             eff = 1.0 - ca.sqrt(ca.sum2((z - mean) ** 2) / len(win)) / ca.sqrt(ca.sum2(zh**2) / len(win))
             ring_min = (p.p_min - tol - row("p_ring", duty)) / band
             ring_max = (row("p_ring", duty) - p.p_max - tol) / band
-            stop = GATE_AT_STOP - row("accumulator_gate", duty)
+        # the piston off its stops, every case (paying out, the relief must take the load's energy
+        # before the oil fills the pistons): the oil within the volumes where the stop gate is
+        # half shut (model.piston_gate: 2 gate widths inside either stop), so exactly the
+        # verification's GATE_AT_STOP criterion, but stated on the oil volume, linear in the
+        # states: the gate itself steps from 1 to 0 across 1 % of the stroke, a constraint
+        # whose linearisation holds nowhere near the stop (a 50 t start left IPOPT stepping in
+        # and out of 0.4 of infeasibility)
+        oil, vp = row("oil_in_accumulator", duty), unscaled("piston_volume", U[VARIABLES.index("piston_volume")], ref, band)
+        w = 2.0 * s.piston_stop_width * vp
+        stop = ca.horzcat(oil - (vp - w), w - oil) / vp
         paths = {
             "dyn.motor.speed": ca.horzcat(row("motor_speed", duty), -row("motor_speed", duty),
                                           row("motor_speed_demand", duty), -row("motor_speed_demand", duty)) / n_max - 1.0,
@@ -263,7 +270,7 @@ def codesign(est, *, settings=None, gains=None, seeds=SEEDS, length=LENGTH, max_
     comparison on the verification set and the held-out realisations is codesign.run's.
     ``backoff``: constraint name (dyn.ahc.efficiency, dyn.motor.speed, dyn.ring_pressure.min ...)
     -> a margin in the constraint's normalised units that each training realisation must keep
-    (g <= -margin; backoff_from_verification).  ``controller_only``: the second stage (the bank
+    (g <= -margin; calibration_backoff).  ``controller_only``: the second stage (the bank
     as built, V0 fixed at ``est``'s): maximise the worst training realisation's efficiency over
     the gains, the horizon and the pump setting under the same constraints, from ``start`` (SI
     variables; default the sequential design).  ``speed_cases``: the full-speed load cases
@@ -420,33 +427,55 @@ def feasible_start(fun, u0, k: int, top: float, step: float, margins, efficiency
 
 BACKOFF_QUANTILE = 1.645
 """One-sided 95 % quantile of the standard normal distribution: the back-off of a dynamic
-constraint is this many sample standard deviations of its value over the verification's sea
+constraint is this many sample standard deviations of its value over the calibration
 realisations (docs/co-design.md 'Back-off')."""
 
+CALIBRATION = (21, 22, 23, 24, 25, 26, 27, 28)
+"""Seeds of the calibration realisations the back-offs are measured on: neither trained on
+(SEEDS) nor held out (HELD_OUT), nor the verification's (1, 2, 3)."""
 
-def backoff_from_verification(verification, p) -> dict[str, float]:
-    """Margins of the dynamic constraints (normalised as in dynamic_function) from the spread of
-    their values over the verification's sea realisations at the sequential design: z·s, s the
-    sample standard deviation over the realisations, z = BACKOFF_QUANTILE.  A constraint held on
-    a few training realisations with this margin holds on a new realisation with about 95 %
-    probability if its value is normally distributed across realisations with that spread (the
-    back-off of dynamic optimisation under uncertainty: Srinivasan, Bonvin, Visser & Palanki
-    2003, Comput. Chem. Eng. 27(1) 27-44).  Empty with fewer than two sea realisations."""
-    sea = [c["metrics"] for c in (verification.cases if verification is not None else []) if str(c["case"]).startswith("sea-")]
-    if len(sea) < 2:
-        return {}
+BACKED_OFF = ("dyn.ahc.efficiency", "dyn.ring_pressure.min", "dyn.ring_pressure.max")
+"""The constraints that keep a back-off.  Not the motor speed: the demand is the measured heave
+velocity times i/r, which the co-design's variables barely move, and the static rule
+drive.motor.speed already sizes it for the most probable maximum over the operation's duration
+(an extreme of the sea, whose spread over 60 s records, 1020..1503 rpm at 10 t, is no normal
+error)."""
+
+
+def backoff_spread(samples: dict[str, list[float]]) -> dict[str, float]:
+    """Back-off of each constraint from its values over realisations: z·s, s the sample standard
+    deviation, z = BACKOFF_QUANTILE.  A constraint held on a training realisation with this
+    margin holds on a new realisation with about 95 % probability if its value is normally
+    distributed across realisations with that spread (the back-off of dynamic optimisation
+    under uncertainty: Srinivasan, Bonvin, Visser & Palanki 2003, Comput. Chem. Eng. 27(1)
+    27-44).  A constraint with fewer than two values gets none."""
+    return {k: BACKOFF_QUANTILE * float(np.std(v, ddof=1)) for k, v in samples.items() if len(v) >= 2}
+
+
+def calibration_backoff(est, *, settings=None, gains=None, start: dict[str, float] | None = None,
+                        seeds=CALIBRATION, length=LENGTH) -> dict[str, float]:
+    """The back-offs (backoff_spread) of BACKED_OFF, each constraint's value as the NLP states it
+    (dynamic_function: the efficiency, the KS of the normalised ring-pressure limits) over the
+    calibration realisations ``seeds``, of the training realisations' length, at the NLP's start
+    ``start`` (SI variables; default the design ``est`` with ``gains``): the spread the
+    training realisations' constraints have across the sea.  Values only, no sensitivities; the
+    realisations in worker processes (codesign.parallel.Realisations)."""
+    from .parallel import Realisations
+
+    def build(seed):
+        return dynamic_function(est, seeds=(seed,), length=length, settings=settings, gains=gains)[0]
+
+    _, names1, ref, p, _ = dynamic_function(est, seeds=seeds[:1], length=length, settings=settings, gains=gains)
     band = p.p_max - p.p_min
-
-    def spread(values):
-        return BACKOFF_QUANTILE * float(np.std(values, ddof=1))
-
-    # not the motor speed: the demand is the measured heave velocity times i/r, which the
-    # co-design's variables barely move, and the static rule drive.motor.speed already sizes it
-    # for the most probable maximum over the operation's duration (an extreme of the sea, whose
-    # spread over 60 s records, 1020..1503 rpm at 10 t, is no normal error)
-    return {"dyn.ahc.efficiency": spread([m["compensation_efficiency"] for m in sea]),
-            "dyn.ring_pressure.min": spread([m["ring_pressure_min"] for m in sea]) / band,
-            "dyn.ring_pressure.max": spread([m["ring_pressure_max"] for m in sea]) / band}
+    u0 = [1.0] * len(VARIABLES) if start is None else [scaled(k, start[k], ref, band) for k in VARIABLES]
+    with Realisations(build, seeds, len(VARIABLES), len(names1)) as realisations:
+        eff, ks, _ = realisations.evaluate(u0)
+    rows = ks.reshape(len(seeds), len(names1))
+    samples = {"dyn.ahc.efficiency": list(eff)}
+    for name in BACKED_OFF[1:]:
+        k = names1.index(f"{name}[{seeds[0]}]")
+        samples[name] = list(rows[:, k])
+    return backoff_spread(samples)
 
 
 def static_rules(est):
@@ -457,7 +486,7 @@ def static_rules(est):
     pistons being of the design's size) and the practice rule set's DR band (pump setting = p_1 +
     band, docs/drive-chain.md s.2) as symbols, so the static rules hold at the co-designed
     values as the sizing checks them (accumulator.energy: the bank stores the heave energy from
-    the pump setting up to p_max; accumulator.oil_volume: its oil fits in the pistons;
+    the pump setting up to p_max; accumulator.oil_volume: its oil at the relief's full-open pressure fits in the pistons;
     accumulator.piston_speed: the pistons' area keeps the peak flow's speed)."""
     import dataclasses
 

@@ -59,7 +59,7 @@ def rounded_bank(est, gas_volume: float, piston_volume: float | None = None):
     ``piston_volume`` (default: the design's) and passes every static rule, and that design's
     estimate (the same estimate when nothing changes): the piston count rounded up for the
     piston volume, then the bottle count for the rest of the gas; when the oil the rounded bank
-    holds at p_max still does not fit in the pistons (accumulator.oil_volume), bottles are
+    holds at the relief's full-open pressure still does not fit in the pistons (accumulator.oil_volume), bottles are
     exchanged for piston accumulators one at a time (a piston of the same gas volume carries
     its own stroke)."""
     from ..catalog import get_catalog
@@ -109,16 +109,17 @@ class _Leaf:
         return float(self.est_cd.figures["total_mass"])
 
 
-def _co_design_leaf(est, verification, *, settings, max_iter, start=None) -> _Leaf:
-    """The co-design NLP of one leaf from its static optimum ``est`` (the back-offs from its
-    ``verification``), the bank rounded to whole units, and stage 2 if the rounded bank needs it."""
+def _co_design_leaf(est, *, settings, max_iter, start=None) -> _Leaf:
+    """The co-design NLP of one leaf from its static optimum ``est`` (the back-offs measured on
+    the calibration realisations at the NLP's start), the bank rounded to whole units, and
+    stage 2 if the rounded bank needs it."""
     from ..dynamics.params import params_from_estimate
     from ..dynamics.tuning import choose_gains
     from ..errors import NumericalFailure
-    from .nlp import backoff_from_verification, codesign
+    from .nlp import calibration_backoff, codesign
 
     g_start = choose_gains(params_from_estimate(est, settings))
-    backoff = backoff_from_verification(verification, params_from_estimate(est, settings))
+    backoff = calibration_backoff(est, settings=settings, gains=g_start, start=start)
     cd = codesign(est, settings=settings, gains=g_start, max_iter=max_iter, backoff=backoff, start=start)
     if not cd.ok:
         raise NumericalFailure(f"--co-design: the NLP stopped without a solution (IPOPT {cd.status} after {cd.iterations} iterations)")
@@ -139,6 +140,39 @@ def _co_design_leaf(est, verification, *, settings, max_iter, start=None) -> _Le
     return _Leaf(est, backoff, g_start, cd, est_cd, cd2, final)
 
 
+def _co_design_other_leaf(first, design, pins, *, settings, max_iter) -> _Leaf:
+    """The co-design of another leaf (``design``, the runner-up's static optimum at the designer's
+    margins of ``first``, the first leaf's unrepaired SizingResult), from the start the first
+    leaf gets: the sizing pinned to that leaf and verified with --repair gives the bank and
+    controller the NLP starts from when the static optimum fails a load case (its bank empties on
+    a training realisation, where the piston's stop leaves the constraints no useful gradient)."""
+    from dataclasses import replace as _replace
+
+    from ..sizing.search import Pins, size_design
+    from ..sizing.verify import verify_sizing
+
+    pin = _replace(pins or Pins(), rope_id=design.rope_id, layers=int(design.layers), motor_id=design.motor_id,
+                   motor_count=int(design.motor_count), pump_id=design.pump_id, pump_count=int(design.pump_count))
+    leaf, start = _start_of(verify_sizing(size_design(first.requirements, first.objective, pin), repair=True, pins=pin),
+                            settings)
+    return _co_design_leaf(leaf.estimate, settings=settings, max_iter=max_iter, start=start)
+
+
+def _start_of(result, settings):
+    """The static optimum at the designer's margins of a verified SizingResult (``unrepaired``
+    when --repair raised them) and the NLP's first point: None (the optimum itself) without a
+    repair, else the repaired bank and controller (sequential_variables): the static optimum's
+    own bank may empty on a training realisation (the failure the repair answered), a start from
+    which the piston's stop makes the constraints' gradients useless."""
+    from ..dynamics.params import params_from_estimate
+    from ..dynamics.tuning import choose_gains
+
+    leaf = result.unrepaired if result.unrepaired is not None else result
+    if leaf is result:
+        return leaf, None
+    return leaf, sequential_variables(result.estimate, choose_gains(params_from_estimate(result.estimate, settings)), settings)
+
+
 def co_design_sizing(result, *, settings=None, max_iter: int = 60, open_loop: bool = False, pins=None,
                      other_leaves: int = OTHER_LEAVES) -> dict[str, Any]:
     """Co-design the sized leaf of ``result`` (a verified SizingResult): the NLP, the rounded
@@ -157,30 +191,23 @@ def co_design_sizing(result, *, settings=None, max_iter: int = 60, open_loop: bo
     co-designed too, at most ``other_leaves`` of them (docs/co-design.md 'Leaf ordering')."""
     from ..dynamics.params import ModelSettings, params_from_estimate
     from ..dynamics.tuning import choose_gains
-    from ..dynamics.verify import verify
-    from ..estimate import estimate
     from ..sizing.search import leaf_of
     from .nlp import HELD_OUT, gains_of
 
     seq_est = result.estimate
-    leaf = result.unrepaired if result.unrepaired is not None else result
+    leaf, start = _start_of(result, settings)
     est = leaf.estimate
     g_seq = choose_gains(params_from_estimate(seq_est, settings))
-    # from the repaired bank and controller when there was a repair: the static optimum's own
-    # bank may empty on a training realisation (the failure the repair answered), a start from
-    # which the piston's stop makes the constraints' gradients useless
-    start = None if leaf is result else sequential_variables(seq_est, g_seq, settings)
-    best = _co_design_leaf(est, leaf.verification, settings=settings, max_iter=max_iter, start=start)
+    best = _co_design_leaf(est, settings=settings, max_iter=max_iter, start=start)
     tried = [{"leaf": leaf_of(est.design), "static": float(est.figures["total_mass"]), "co_design": best.mass}]
     order = leaf_ordering(leaf.requirements, [t["leaf"] for t in tried], best.mass, pins)
     while not order["kept"] and len(tried) <= other_leaves:
         nxt = order["runner_up"][0]
-        est_k = estimate(leaf.requirements, nxt["design"])
         try:
-            k = _co_design_leaf(est_k, verify(est_k), settings=settings, max_iter=max_iter)
-            tried.append({"leaf": leaf_of(est_k.design), "static": nxt["objective"], "co_design": k.mass})
+            k = _co_design_other_leaf(leaf, nxt["design"], pins, settings=settings, max_iter=max_iter)
+            tried.append({"leaf": leaf_of(nxt["design"]), "static": nxt["objective"], "co_design": k.mass})
         except Exception as exc:  # noqa: BLE001 - recorded, and the ordering left uncertified below
-            tried.append({"leaf": leaf_of(est_k.design), "static": nxt["objective"], "co_design": None,
+            tried.append({"leaf": leaf_of(nxt["design"]), "static": nxt["objective"], "co_design": None,
                           "failed": f"{type(exc).__name__}: {exc}"})
             k = None
         if k is not None and k.mass < best.mass:
@@ -303,6 +330,7 @@ takes three times as long for the same picture)."""
 
 def co_design_text(cd: dict[str, Any]) -> str:
     from ..report.terminal import table
+    from .nlp import BACKOFF_QUANTILE, CALIBRATION
 
     lines = [f"co-design (issue 17): {cd['status']}, {cd['iterations']} iterations, {cd['wall']:.1f} s; "
              f"{cd['method']}"]
@@ -332,8 +360,8 @@ def co_design_text(cd: dict[str, Any]) -> str:
                          f"{c2['iterations']} iterations; binding: "
                          + (", ".join(f"{c['id']} ({c['multiplier']:.3g})" for c in c2["constraints"] if c["binding"]) or "none"))
     if cd.get("backoff"):
-        lines.append("back-off kept on the training realisations (1.645 x the spread over the verification's sea realisations, "
-                     "normalised as g): " + ", ".join(f"{k} {v:.4f}" for k, v in cd["backoff"].items()))
+        lines.append(f"back-off kept on the training realisations ({BACKOFF_QUANTILE} x the spread over {len(CALIBRATION)} "
+                     "calibration realisations at the NLP's start, normalised as g): " + ", ".join(f"{k} {v:.4f}" for k, v in cd["backoff"].items()))
     o = cd["objective_rounded"]
     lines.append(f"objective (total mass, bank rounded to whole bottles): sequential {o['sequential']:.1f} kg, "
                  f"co-design {o['co_design']:.1f} kg, gain {o['gain']:.1f} kg "

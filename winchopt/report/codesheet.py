@@ -30,7 +30,7 @@ VARIABLE_DISPLAY = {
 }
 CONSTRAINT_TEXT = {
     "accumulator.energy": "static rule: gas volume >= the volume the stored energy needs",
-    "accumulator.oil_volume": "static rule: oil at p_max <= the piston accumulator volume",
+    "accumulator.oil_volume": "static rule: oil at the relief's full-open pressure <= the piston accumulator volume",
     "accumulator.piston_speed": "static rule: piston speed at the duty's peak flow <= 0.5 m/s",
     "dyn.ahc.efficiency": "compensation efficiency >= required",
     "dyn.motor.speed": "motor speed and speed demand <= catalogue max (KS over the run)",
@@ -109,8 +109,11 @@ def _constraint_rows(ws, row, title, constraints, backoff, ncol):
     _note(ws, row, "binding: " + (", ".join(binding) if binding else "none"), ncol, bold=True)
     if backoff:
         row += 1
-        _note(ws, row, "back-off kept on the training realisations (g <= -margin; 1.645 x the spread over the "
-                       "verification's sea realisations): " + ", ".join(f"{k} {v:.4f}" for k, v in backoff.items()), ncol)
+        from ..codesign.nlp import BACKOFF_QUANTILE, CALIBRATION
+
+        _note(ws, row, f"back-off kept on the training realisations (g <= -margin; {BACKOFF_QUANTILE} x the spread over "
+                       f"{len(CALIBRATION)} calibration realisations at the NLP's start): "
+                       + ", ".join(f"{k} {v:.4f}" for k, v in backoff.items()), ncol)
     return row + 2
 
 
