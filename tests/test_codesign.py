@@ -408,6 +408,26 @@ def test_calibration_backoff_is_the_spread_of_the_nlp_constraints(optimum):
         assert b[k] > 0.0
 
 
+def test_every_leaf_starts_from_its_repaired_bank_and_controller(optimum):
+    """The NLP of a leaf (the first or a further one, codesign.run._start_of) keeps the static
+    optimum at the designer's margins and starts from the repaired bank and controller when
+    --repair changed the design, from the optimum itself when it did not."""
+    from types import SimpleNamespace
+
+    from winchopt.codesign.run import _start_of, sequential_variables
+    from winchopt.dynamics.params import params_from_estimate
+    from winchopt.dynamics.tuning import choose_gains
+
+    plain = SimpleNamespace(unrepaired=None, estimate=optimum)
+    assert _start_of(plain, None) == (plain, None)
+    unrepaired = SimpleNamespace(unrepaired=None, estimate=object())
+    repaired = SimpleNamespace(unrepaired=unrepaired, estimate=optimum)
+    leaf, start = _start_of(repaired, None)
+    assert leaf is unrepaired
+    assert start == sequential_variables(optimum, choose_gains(params_from_estimate(optimum)))
+    assert start["gas_volume"] == pytest.approx(float(optimum.figures["gas_volume"]), rel=1e-12)
+
+
 def test_leaf_ordering_is_kept_exactly_when_no_other_leaf_can_be_lighter(optimum):
     """The bound of the discrete search around the co-design: the best static design of every
     leaf not co-designed.  A co-designed mass at the bound keeps the ordering, one kilogram

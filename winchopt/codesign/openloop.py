@@ -6,9 +6,10 @@ The free command is the operator line-speed reference v(t) [m/s], linear between
 KNOT_STEP seconds, added in front of the co-designed speed loop (which keeps the motion sensor's
 measured heave). Any open-loop drum-speed reference the loop can follow is reachable this way,
 so the bound covers every reference trajectory with the future sea known, not every swivel
-command: the speed loop's own tracking lag stays in it. It is a local optimum (IPOPT from v = 0,
-the co-designed controller itself), so the efficiency it reaches is attainable. The true bound is
-at least as high, and the gap reported is a lower estimate of the gap.
+command: the speed loop's own tracking lag stays in it. It is a local optimum (IPOPT from the
+known-sea command, known_sea_command; the better of that start and IPOPT's last iterate is kept),
+so the efficiency it reaches is attainable. The true bound is at least as high, and the gap
+reported is a lower estimate of the gap.
 Gradients: CVODES adjoint (reverse) sensitivities through the one realisation (CasADi picks
 reverse mode for the few outputs over the many knots).
 """

@@ -338,15 +338,15 @@ def co_design_text(cd: dict[str, Any]) -> str:
     seq_v = cd.get("variables_sequential", cd["sequential"])
     rows = [[k, f"{seq_v[k]:.5g}", f"{cd['sequential'][k]:.5g}", f"{cd['variables'][k]:.5g}", f"{final[k]:.5g}"]
             for k in cd["variables"]]
-    lines.append(table(rows, ["variable [SI]", "sequential", "NLP start", "mass optimum",
+    lines.append(table(rows, ["variable [SI]", "sequential", "static optimum", "mass optimum",
                               "co-design (bank rounded; stage 2 if it ran)"], "lrrrr"))
     st = cd.get("start")
     if st:
-        lines.append("NLP start: the static optimum at the designer's margins ("
+        lines.append("NLP: the leaf and static rules of the static optimum at the designer's margins ("
                      + ", ".join(f"{k.replace('_', ' ')} {v:.2f}" for k, v in st["margins"].items()) + f"; {st['total_mass']:,.1f} kg); "
                      "the sequential design is the repaired one ("
                      + ", ".join(f"{k.replace('_', ' ')} {v:.2f}" for k, v in st["margins_sequential"].items()
-                                 if v != st["margins"][k]) + ")")
+                                 if v != st["margins"][k]) + "), whose bank and controller are the NLP's first point")
     rows = [[c["id"], f"{c['value']:+.4f}", f"{c['multiplier']:.3g}", "binds" if c["binding"] else ""] for c in cd["constraints"]]
     lines.append("stage 1, minimum mass: constraints (g <= 0, normalised by their limits) and multipliers")
     lines.append(table(rows, ["constraint", "g", "multiplier", ""], "lrrl"))

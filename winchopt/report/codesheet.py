@@ -164,15 +164,16 @@ def co_design_sheet(ws, cd: dict[str, Any]) -> None:
             c = ws.cell(row=row, column=4, value=float(o[key]))
             c.number_format = "#,##0.0"
         row += 1
-        _note(ws, row, f"continuous optimum {cd.get('objective', 0.0):,.1f} kg against "
-                       f"{cd.get('objective_sequential', 0.0):,.1f} kg at the NLP's start before rounding", ncol)
+        _note(ws, row, f"continuous optimum {cd.get('objective', 0.0):,.1f} kg before rounding, against the static "
+                       f"optimum's {cd.get('objective_sequential', 0.0):,.1f} kg", ncol)
         st = cd.get("start")
         if isinstance(st, dict):
             row += 1
-            _note(ws, row, "the NLP starts from the static optimum at the designer's margins "
+            _note(ws, row, "the NLP keeps the leaf and the static rules of the static optimum at the designer's margins "
                            f"({st['total_mass']:,.1f} kg; accumulator margin {st['margins']['accumulator_margin']:.2f}); the "
                            f"sequential design is the repaired one (accumulator margin "
-                           f"{st['margins_sequential']['accumulator_margin']:.2f})", ncol)
+                           f"{st['margins_sequential']['accumulator_margin']:.2f}), whose bank and controller are the "
+                           "NLP's first point", ncol)
         lo = cd.get("leaf_ordering")
         if isinstance(lo, dict):
             from ..codesign.run import leaf_ordering_text
