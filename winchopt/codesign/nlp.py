@@ -24,8 +24,9 @@ sampled path constraint (Kreisselmeier-Steinhauser, KS(g) = g_max + ln(sum exp(r
 g_max)))/rho, an upper bound of max g_k within ln(N)/rho; Kreisselmeier & Steinhauser 1979, IFAC
 Proc. 12(7)), each normalised by its limit: motor speed and speed demand <= the catalogue max;
 ring pressure within [p_min - tol, p_max + tol]; the accumulator oil inside the volumes where
-the stop gate is half shut (the verification's GATE_AT_STOP: piston off its stops); rope tension >= 5 % of the hanging weight; relief energy <= 2 % of the gross motor
-energy (energy integrals); compensation efficiency 1 - std(z_p)/rms(z_h) >= the requirement on
+the stop gate is half shut (the verification's GATE_AT_STOP: piston off its stops); rope
+tension >= 5 % of the hanging weight; relief energy <= 2 % of the gross motor energy (energy
+integrals); compensation efficiency 1 - std(z_p)/rms(z_h) >= the requirement on
 every realisation.  The efficiency and the ring pressure limits keep a back-off on the training
 realisations (calibration_backoff), so that they hold on realisations not trained on.
 Objective: the design objective's mass, the accumulator at the bank's mass per litre of gas (its
@@ -486,8 +487,9 @@ def static_rules(est):
     pistons being of the design's size) and the practice rule set's DR band (pump setting = p_1 +
     band, docs/drive-chain.md s.2) as symbols, so the static rules hold at the co-designed
     values as the sizing checks them (accumulator.energy: the bank stores the heave energy from
-    the pump setting up to p_max; accumulator.oil_volume: its oil at the relief's full-open pressure fits in the pistons;
-    accumulator.piston_speed: the pistons' area keeps the peak flow's speed)."""
+    the pump setting up to p_max; accumulator.oil_volume: its oil at the relief's full-open
+    pressure fits in the pistons; accumulator.piston_speed: the pistons' area keeps the peak
+    flow's speed)."""
     import dataclasses
 
     import casadi as ca

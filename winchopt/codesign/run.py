@@ -59,9 +59,9 @@ def rounded_bank(est, gas_volume: float, piston_volume: float | None = None):
     ``piston_volume`` (default: the design's) and passes every static rule, and that design's
     estimate (the same estimate when nothing changes): the piston count rounded up for the
     piston volume, then the bottle count for the rest of the gas; when the oil the rounded bank
-    holds at the relief's full-open pressure still does not fit in the pistons (accumulator.oil_volume), bottles are
-    exchanged for piston accumulators one at a time (a piston of the same gas volume carries
-    its own stroke)."""
+    holds at the relief's full-open pressure still does not fit in the pistons
+    (accumulator.oil_volume), bottles are exchanged for piston accumulators one at a time (a
+    piston of the same gas volume carries its own stroke)."""
     from ..catalog import get_catalog
     from ..estimate import estimate
 
