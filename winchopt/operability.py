@@ -87,26 +87,12 @@ def run_load_case(est, name: str, opts: dict, *, settings, gains):
     CASE_START, an irregular sea with the sensor seeded as the sea, the pay-out ending at the full
     depth; ``opts`` are make_scenario's (t_end among them)."""
     from .dynamics.simulate import simulate
-    from .dynamics.verify import CASE_START
+    from .dynamics.verify import CASE_START, load_case_settings
 
     opts = dict(opts)
     t_end = opts.pop("t_end", None)
     cs = load_case_settings(est.requirements, name, opts, settings)
     return simulate(est, name, settings=cs, t_end=t_end, gains=gains, start=CASE_START, initial="operating", **opts)
-
-
-def load_case_settings(req, name: str, opts: dict, settings):
-    """The model settings of load case ``name`` as winchopt.dynamics.verify runs it: the sensor
-    seeded as the sea (irregular), the pay-out started so that it ends at the full depth after
-    its ramp and hold."""
-    from .dynamics.verify import HOLD
-
-    cs = settings
-    if name == "irregular":
-        cs = cs.replace(mru_seed=int(opts["seed"]))
-    if name == "payout":
-        cs = cs.replace(payout_length=max(req.depth - req.max_line_speed * (HOLD + 2.0), 0.0))
-    return cs
 
 
 class SeaModel:

@@ -129,8 +129,7 @@ def _speed_case(est, name: str, settings):
     run_load_case (and so the verification) runs it: from the operating state at CASE_START,
     held HOLD s, the pay-out ending at the full depth."""
     from ..dynamics.scenarios import make_scenario
-    from ..dynamics.verify import CASE_START, HOLD
-    from ..operability import load_case_settings
+    from ..dynamics.verify import CASE_START, HOLD, load_case_settings
 
     req = est.requirements
     return (make_scenario(name, req, start=CASE_START, initial="operating", hold=HOLD),
@@ -280,18 +279,26 @@ def codesign(est, *, settings=None, gains=None, seeds=SEEDS, length=LENGTH, max_
     solve (ok: every constraint but the epigraph holds)."""
     t0 = time.perf_counter()
     seeds = tuple(seeds) + tuple(speed_cases)
+    realisations, names1, ref, p = _realisations(est, seeds, length=length, settings=settings, gains=gains)
+    names = [n.replace(f"[{seeds[0]}]", f"[{k}]") for k in seeds for n in names1]
+    with realisations:
+        res = _solve(est, realisations.function(), names, ref, p, seeds, max_iter, objective_value, ipopt_options,
+                     backoff, controller_only, start, evaluate_only)
+    res.wall = time.perf_counter() - t0
+    return res
+
+
+def _realisations(est, seeds, *, length, settings, gains):
+    """(the realisations ``seeds`` in worker processes, codesign.parallel.Realisations of
+    dynamic_function with one seed each; the first realisation's constraint names; the
+    variables' reference values; the design's params)."""
     from .parallel import Realisations
 
     def build(seed):
         return dynamic_function(est, seeds=(seed,), length=length, settings=settings, gains=gains)[0]
 
-    _, names1, ref, p, g0 = dynamic_function(est, seeds=seeds[:1], length=length, settings=settings, gains=gains)
-    names = [n.replace(f"[{seeds[0]}]", f"[{k}]") for k in seeds for n in names1]
-    with Realisations(build, seeds, len(VARIABLES), len(names1)) as realisations:
-        res = _solve(est, realisations.function(), names, ref, p, seeds, max_iter, objective_value, ipopt_options,
-                     backoff, controller_only, start, evaluate_only)
-    res.wall = time.perf_counter() - t0
-    return res
+    _, names1, ref, p, _ = dynamic_function(est, seeds=seeds[:1], length=length, settings=settings, gains=gains)
+    return Realisations(build, seeds, len(VARIABLES), len(names1)), names1, ref, p
 
 
 def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_options, backoff, controller_only,
@@ -461,15 +468,10 @@ def calibration_backoff(est, *, settings=None, gains=None, start: dict[str, floa
     ``start`` (SI variables; default the design ``est`` with ``gains``): the spread the
     training realisations' constraints have across the sea.  Values only, no sensitivities; the
     realisations in worker processes (codesign.parallel.Realisations)."""
-    from .parallel import Realisations
-
-    def build(seed):
-        return dynamic_function(est, seeds=(seed,), length=length, settings=settings, gains=gains)[0]
-
-    _, names1, ref, p, _ = dynamic_function(est, seeds=seeds[:1], length=length, settings=settings, gains=gains)
+    realisations, names1, ref, p = _realisations(est, seeds, length=length, settings=settings, gains=gains)
     band = p.p_max - p.p_min
     u0 = [1.0] * len(VARIABLES) if start is None else [scaled(k, start[k], ref, band) for k in VARIABLES]
-    with Realisations(build, seeds, len(VARIABLES), len(names1)) as realisations:
+    with realisations:
         eff, ks, _ = realisations.evaluate(u0)
     rows = ks.reshape(len(seeds), len(names1))
     samples = {"dyn.ahc.efficiency": list(eff)}

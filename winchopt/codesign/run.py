@@ -146,13 +146,10 @@ def _co_design_other_leaf(first, design, pins, *, settings, max_iter) -> _Leaf:
     leaf gets: the sizing pinned to that leaf and verified with --repair gives the bank and
     controller the NLP starts from when the static optimum fails a load case (its bank empties on
     a training realisation, where the piston's stop leaves the constraints no useful gradient)."""
-    from dataclasses import replace as _replace
-
-    from ..sizing.search import Pins, size_design
+    from ..sizing.search import Pins, leaf_of, size_design
     from ..sizing.verify import verify_sizing
 
-    pin = _replace(pins or Pins(), rope_id=design.rope_id, layers=int(design.layers), motor_id=design.motor_id,
-                   motor_count=int(design.motor_count), pump_id=design.pump_id, pump_count=int(design.pump_count))
+    pin = (pins or Pins()).on_leaf(*leaf_of(design))
     leaf, start = _start_of(verify_sizing(size_design(first.requirements, first.objective, pin), repair=True, pins=pin),
                             settings)
     return _co_design_leaf(leaf.estimate, settings=settings, max_iter=max_iter, start=start)

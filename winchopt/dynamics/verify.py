@@ -207,6 +207,17 @@ def resonance(p, req) -> dict[str, Any]:
     return {"periods": periods, "band": [lo, hi], "resonance": bool(flagged), "message": text}
 
 
+def load_case_settings(req, name: str, opts: dict, settings: ModelSettings) -> ModelSettings:
+    """The model settings of load case ``name`` as verify runs it: the sensor seeded as the sea
+    (irregular), the pay-out started so that it ends at the full depth after its ramp and hold."""
+    cs = settings
+    if name == "irregular":
+        cs = cs.replace(mru_seed=int(opts["seed"]))
+    if name == "payout":
+        cs = cs.replace(payout_length=max(req.depth - req.max_line_speed * (HOLD + 2.0), 0.0))
+    return cs
+
+
 def verify(est, scenario: str | None = None, *, settings: ModelSettings | None = None, gains=None) -> Verification:
     """Simulate ``est`` in the load cases (module docstring) and check each against its criteria.
     ``scenario``: one load case by its id (``Verification.scenario``, e.g. 'sea-1': the same run
@@ -226,12 +237,7 @@ def verify(est, scenario: str | None = None, *, settings: ModelSettings | None =
     for cid, name, opts in cases:
         opts = dict(opts)
         t_end = opts.pop("t_end", None)
-        cs = s
-        if name == "irregular":
-            cs = cs.replace(mru_seed=int(opts["seed"]))
-        if name == "payout":  # end the pay-out at the full depth
-            span = req.max_line_speed * (HOLD + 2.0)
-            cs = cs.replace(payout_length=max(req.depth - span, 0.0))
+        cs = load_case_settings(req, name, opts, s)
         kw = dict(start=CASE_START, initial="operating") if cid in load_case else {}
         res = simulate(est, name, settings=cs, t_end=t_end, gains=gains, **kw, **opts)
         gains = res.gains  # tuned once, on the first case's model

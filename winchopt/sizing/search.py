@@ -40,7 +40,7 @@ import bisect
 import heapq
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -91,6 +91,12 @@ class Pins:
 
     def continuous(self) -> dict[str, float]:
         return {k: getattr(self, k) for k in ("drum_diameter", "gear_ratio") if getattr(self, k) is not None}
+
+    def on_leaf(self, drive: tuple, pumps: tuple | None = None) -> Pins:
+        """These pins with a leaf's drive train (rope id, layers, motor id, motor count) and, when
+        given, its pump set (pump id, count) pinned as well (leaf_of's pair)."""
+        pump = {} if pumps is None else {"pump_id": pumps[0], "pump_count": int(pumps[1])}
+        return replace(self, rope_id=drive[0], layers=int(drive[1]), motor_id=drive[2], motor_count=int(drive[3]), **pump)
 
 
 @dataclass
@@ -971,8 +977,6 @@ def runner_up(req: Requirements, leaves, objective: str | Objective = "mass", pi
     objective first.  The least bounds the static objective of every other leaf from below; a
     co-designed leaf no worse than it cannot be beaten by co-designing another
     (docs/co-design.md 'Leaf ordering')."""
-    from dataclasses import replace as _replace
-
     cat = cat or get_catalog()
     obj = objective if isinstance(objective, Objective) else parse_objective(objective)
     pins = pins or Pins()
@@ -981,7 +985,7 @@ def runner_up(req: Requirements, leaves, objective: str | Objective = "mass", pi
     searches = [("other drive train", DiscreteSearch(req, obj, cat, pins, exclude_drive=drives))]
     for d in drives:
         searches.append(("other pump set", DiscreteSearch(
-            req, obj, cat, _replace(pins, rope_id=d[0], layers=d[1], motor_id=d[2], motor_count=d[3]),
+            req, obj, cat, pins.on_leaf(d),
             exclude_pumps=[pu for dd, pu in leaves if dd == d])))
     out = []
     for kind, search in searches:
