@@ -22,6 +22,7 @@ def optimum():
 @pytest.fixture(scope="module")
 def dynamics(optimum):
     from winchopt.codesign.nlp import VARIABLES, dynamic_function
+    from winchopt.dynamics.simulate import jit_workdir
     from winchopt.estimate import estimate
 
     est = optimum
@@ -31,7 +32,8 @@ def dynamics(optimum):
     fun, names, ref, p, g = dynamic_function(est, seeds=(11,), length=5.0, rtol=1e-11, atol=1e-11)
     u0 = np.ones(len(VARIABLES))
     out = fun(u0)
-    jac = fun.jacobian()(u0, *out)
+    with jit_workdir():  # the compiled integrator's sensitivities are compiled with the Jacobian
+        jac = fun.jacobian()(u0, *out)
     del estimate
     return fun, VARIABLES, u0, jac
 
@@ -92,13 +94,15 @@ def test_realisations_side_by_side_are_the_dynamic_function_over_both_seeds(opti
 
     from winchopt.codesign.nlp import VARIABLES, dynamic_function
     from winchopt.codesign.parallel import Realisations
+    from winchopt.dynamics.simulate import jit_workdir
 
     seeds, length = (11, 12), 2.0
     whole = dynamic_function(optimum, seeds=seeds, length=length)[0]
     u0 = np.array([1.05, 1.1, 0.9, 1.2, 1.1, 1.02])
     U = ca.MX.sym("U", len(VARIABLES))
     ref_v = [np.array(v).ravel() for v in whole(u0)[:3]]
-    ref_j = np.array(ca.Function("j", [U], [ca.jacobian(ca.vertcat(*whole(U)[:3]), U)])(u0))
+    with jit_workdir():
+        ref_j = np.array(ca.Function("j", [U], [ca.jacobian(ca.vertcat(*whole(U)[:3]), U)])(u0))
 
     def build(seed):
         return dynamic_function(optimum, seeds=(seed,), length=length)[0]

@@ -141,13 +141,14 @@ class SeaModel:
         ten steps) at -O0, whose compile is three times shorter; no fast-math, so the
         arithmetic is IEEE's as in CasADi's virtual machine.  Without a compiler, or when it
         fails, the model stays on the virtual machine."""
-        import shutil
         import subprocess
         from pathlib import Path
 
         import casadi as ca
 
-        cc = shutil.which("cc") or shutil.which("gcc")
+        from .ccompiler import jit_compiler
+
+        cc = jit_compiler()
         if cc is None:
             return
         folder = Path(folder)
@@ -159,12 +160,12 @@ class SeaModel:
             cg.add(fun)
             cg.generate(str(folder) + "/")
             src, obj = folder / f"{stem}_{tag}.c", folder / f"{stem}_{tag}.o"
-            jobs.append(subprocess.Popen([cc, level, "-fPIC", "-c", "-o", str(obj), str(src)],
+            jobs.append(subprocess.Popen([*cc, level, "-fPIC", "-c", "-o", str(obj), str(src)],
                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         if any(job.wait() != 0 for job in jobs):
             return
         lib = folder / f"{stem}.so"
-        link = subprocess.run([cc, "-shared", "-o", str(lib)] + [str(folder / f"{stem}_{tag}.o") for tag, _, _ in parts] + ["-lm"],
+        link = subprocess.run([*cc, "-shared", "-o", str(lib)] + [str(folder / f"{stem}_{tag}.o") for tag, _, _ in parts] + ["-lm"],
                               capture_output=True)
         if link.returncode != 0:
             return

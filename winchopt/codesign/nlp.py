@@ -137,18 +137,20 @@ def _speed_case(est, name: str, settings):
 
 
 def dynamic_function(est, *, seeds=SEEDS, length=LENGTH, settings=None, gains=None, rtol=1e-6, atol=1e-6, signals=(),
-                     knots: int = 0):
+                     knots: int = 0, compiled: bool = True):
     """A CasADi Function u -> (efficiency per realisation, KS of every path constraint per
     realisation, relief fraction per realisation) with u the scaled VARIABLES, and the
     sequential reference (params, gains).  Exact derivatives through CVODES sensitivities.
     ``knots`` > 0 (one realisation): u carries that many more entries, the operator line-speed
     reference [m/s] at evenly spaced knots over the run, linear between them (the open-loop
-    bound, winchopt.codesign.openloop)."""
+    bound, winchopt.codesign.openloop).  ``compiled``: the integrators compiled to machine code
+    (winchopt.dynamics.simulate.jit_options; the same numbers, about four times faster), where
+    a C compiler is found."""
     import casadi as ca
 
     from ..dynamics.model import Gains, build
     from ..dynamics.params import ModelSettings, params_from_estimate
-    from ..dynamics.simulate import ENERGY_SCALE
+    from ..dynamics.simulate import ENERGY_SCALE, cvodes
     from ..dynamics.tuning import choose_gains
     from ..dynamics.verify import RELIEF_ENERGY_LIMIT, SLACK_FRACTION, hoist_stall_pressure
 
@@ -196,14 +198,14 @@ def dynamic_function(est, *, seeds=SEEDS, length=LENGTH, settings=None, gains=No
         te = sc.t_end
         n = int(round(te / GRID_STEP))
         grid = np.linspace(0.0, te, n + 1)
-        F = ca.integrator(f"codesign_{seed}", "cvodes", {"x": ca.vertcat(m.xs, e), "t": m.t, "p": u, "ode": ode}, 0.0, grid[1:],
-                          {"abstol": atol, "reltol": rtol, "max_num_steps": 500000, "max_step_size": 0.5,
-                           "newton_scheme": "direct", "disable_internal_warnings": True, "fsens_err_con": True,
-                           # the sensitivities' corrector iterates with the states' Newton matrix
-                           # (CVODES' simultaneous corrector without the second-order terms of the
-                           # augmented Jacobian): the same converged sensitivities, under the same
-                           # error control, in half the time (4.7e-5 relative on the 10 t gradient)
-                           "second_order_correction": False})
+        F = cvodes(f"codesign_{seed}", {"x": ca.vertcat(m.xs, e), "t": m.t, "p": u, "ode": ode}, 0.0, grid[1:],
+                   {"abstol": atol, "reltol": rtol, "max_num_steps": 500000, "max_step_size": 0.5,
+                    "newton_scheme": "direct", "disable_internal_warnings": True, "fsens_err_con": True,
+                    # the sensitivities' corrector iterates with the states' Newton matrix
+                    # (CVODES' simultaneous corrector without the second-order terms of the
+                    # augmented Jacobian): the same converged sensitivities, under the same
+                    # error control, in half the time (4.7e-5 relative on the 10 t gradient)
+                    "second_order_correction": False}, compiled=compiled)
         x0 = ca.Function("x0", [u], [ca.vertcat(*m.x0, 0.0, 0.0, 0.0)])(U)
         X = ca.horzcat(x0, F(x0=x0, p=U)["xf"])
         nx = len(m.x0)
@@ -279,7 +281,9 @@ def codesign(est, *, settings=None, gains=None, seeds=SEEDS, length=LENGTH, max_
     solve (ok: every constraint but the epigraph holds)."""
     t0 = time.perf_counter()
     seeds = tuple(seeds) + tuple(speed_cases)
-    realisations, names1, ref, p = _realisations(est, seeds, length=length, settings=settings, gains=gains)
+    # compiled when the NLP will evaluate them many times, not for a single evaluation
+    realisations, names1, ref, p = _realisations(est, seeds, length=length, settings=settings, gains=gains,
+                                                 compiled=not evaluate_only)
     names = [n.replace(f"[{seeds[0]}]", f"[{k}]") for k in seeds for n in names1]
     with realisations:
         res = _solve(est, realisations.function(), names, ref, p, seeds, max_iter, objective_value, ipopt_options,
@@ -288,16 +292,23 @@ def codesign(est, *, settings=None, gains=None, seeds=SEEDS, length=LENGTH, max_
     return res
 
 
-def _realisations(est, seeds, *, length, settings, gains):
+def _realisations(est, seeds, *, length, settings, gains, compiled: bool):
     """(the realisations ``seeds`` in worker processes, codesign.parallel.Realisations of
-    dynamic_function with one seed each; the first realisation's constraint names; the
-    variables' reference values; the design's params)."""
+    dynamic_function with one seed each, ``compiled`` or not; the first realisation's constraint
+    names; the variables' reference values; the design's params).  Compiling costs each
+    realisation about 1.3 s of compiler and saves it 0.3 s an evaluation and 2.5 s a Jacobian
+    (10 t): worth it for the NLP, not for a single evaluation."""
+    from ..dynamics.simulate import jit_folder
     from .parallel import Realisations
 
-    def build(seed):
-        return dynamic_function(est, seeds=(seed,), length=length, settings=settings, gains=gains)[0]
+    if compiled:
+        jit_folder()  # made here, so that the workers forked below share it and this process removes it
 
-    _, names1, ref, p, _ = dynamic_function(est, seeds=seeds[:1], length=length, settings=settings, gains=gains)
+    def build(seed):
+        return dynamic_function(est, seeds=(seed,), length=length, settings=settings, gains=gains, compiled=compiled)[0]
+
+    _, names1, ref, p, _ = dynamic_function(est, seeds=seeds[:1], length=length, settings=settings, gains=gains,
+                                            compiled=False)
     return Realisations(build, seeds, len(VARIABLES), len(names1)), names1, ref, p
 
 
@@ -468,7 +479,8 @@ def calibration_backoff(est, *, settings=None, gains=None, start: dict[str, floa
     ``start`` (SI variables; default the design ``est`` with ``gains``): the spread the
     training realisations' constraints have across the sea.  Values only, no sensitivities; the
     realisations in worker processes (codesign.parallel.Realisations)."""
-    realisations, names1, ref, p = _realisations(est, seeds, length=length, settings=settings, gains=gains)
+    realisations, names1, ref, p = _realisations(est, seeds, length=length, settings=settings, gains=gains,
+                                                 compiled=False)
     band = p.p_max - p.p_min
     u0 = [1.0] * len(VARIABLES) if start is None else [scaled(k, start[k], ref, band) for k in VARIABLES]
     with realisations:

@@ -35,6 +35,7 @@ def open_loop_bound(est, variables: dict[str, float], gains, *, seed: int = 11, 
     both runs again on the standard model."""
     import casadi as ca
 
+    from ..dynamics.simulate import jit_workdir
     from ..dynamics.verify import CASE_START
     from .nlp import VARIABLES, dynamic_function, scaled
 
@@ -48,10 +49,11 @@ def open_loop_bound(est, variables: dict[str, float], gains, *, seed: int = 11, 
     need = req.ahc_efficiency
     g = ca.vertcat(need - eff, ks, relief)
     v_max = req.max_line_speed
-    solver = ca.nlpsol("openloop", "ipopt", {"x": U, "f": -eff[0], "g": g},
-                       {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": max_iter,
-                        "ipopt.hessian_approximation": "limited-memory", "ipopt.tol": 1e-6, "ipopt.acceptable_tol": 1e-4,
-                        "ipopt.acceptable_iter": 3})
+    with jit_workdir():  # the compiled integrator's adjoint, for the gradients, is compiled here
+        solver = ca.nlpsol("openloop", "ipopt", {"x": U, "f": -eff[0], "g": g},
+                           {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": max_iter,
+                            "ipopt.hessian_approximation": "limited-memory", "ipopt.tol": 1e-6,
+                            "ipopt.acceptable_tol": 1e-4, "ipopt.acceptable_iter": 3})
     closed_out = fun(np.concatenate([u_design, np.zeros(knots)]))
     closed = float(closed_out[0])
     # the start: the command that hands the loop the true heave speed in place of the sensor's
@@ -60,7 +62,8 @@ def open_loop_bound(est, variables: dict[str, float], gains, *, seed: int = 11, 
     # improves on it (a zero start, the controller itself, stalled below it in 40 iterations)
     x0 = known_sea_command(est, variables, gains, seed, length, t_end, knots, settings) / COMMAND_SCALE
     start_out = fun(np.concatenate([u_design, COMMAND_SCALE * x0]))
-    sol = solver(x0=x0, lbx=-v_max / COMMAND_SCALE, ubx=v_max / COMMAND_SCALE, ubg=0.0)
+    with jit_workdir():
+        sol = solver(x0=x0, lbx=-v_max / COMMAND_SCALE, ubx=v_max / COMMAND_SCALE, ubg=0.0)
     st = solver.stats()
     x = COMMAND_SCALE * np.array(sol["x"]).ravel()
     out = fun(np.concatenate([u_design, x]))

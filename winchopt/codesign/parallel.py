@@ -33,9 +33,12 @@ def _jacobian_of(fun):
     """(u -> values stacked, u -> their Jacobian) of a realisation's Function (efficiency, KS, relief)."""
     import casadi as ca
 
+    from ..dynamics.simulate import jit_workdir
+
     u = ca.MX.sym("u", fun.size1_in(0))
     out = ca.vertcat(*fun(u)[:3])
-    return ca.Function("values", [u], [out]), ca.Function("jacobian", [u], [out, ca.jacobian(out, u)])
+    with jit_workdir():  # a compiled integrator's sensitivity integrators are compiled here
+        return ca.Function("values", [u], [out]), ca.Function("jacobian", [u], [out, ca.jacobian(out, u)])
 
 
 def _answer(functions, kind: str, u):

@@ -5,6 +5,8 @@ time series and the metrics.  An integrator failure raises NumericalFailure, nev
 from __future__ import annotations
 
 import math
+import os
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -124,6 +126,89 @@ def evaluate(F, args: dict[str, Any], out: str) -> tuple[np.ndarray, dict]:
     if buf.ret() != 0:
         raise RuntimeError(f"{F.name()} returned {buf.ret()}")
     return np.ascontiguousarray(res.T), buf.stats()
+
+
+JIT_FLAGS = ("-O1",)
+"""Optimisation of the integrators' just-in-time code: -O1 runs as fast as -O2 here and compiles
+sooner; no fast-math, so the arithmetic is IEEE's, as in CasADi's virtual machine."""
+
+
+def jit_options() -> dict[str, Any]:
+    """Integrator options that have CasADi compile the DAE and its derivatives to machine code
+    with the system C compiler (winchopt.ccompiler.jit_compiler; CasADi's "shell" compiler, its
+    files in jit_folder()), or {} without a compiler.  Worth its ~1 s of compile only for an
+    integrator evaluated many times (the co-design's, with its forward sensitivities: 3.9 x
+    faster on a 10 t realisation); the numbers are the virtual machine's (tests/test_codesign_jit.py)."""
+    from ..ccompiler import jit_compiler
+
+    cmd = jit_compiler()
+    if cmd is None:
+        return {}
+    folder = jit_folder()
+    # the source, object and library files in the folder, kept there until the process ends
+    # (CasADi's own clean-up runs when a Function is destroyed, which a forked worker's exit
+    # skips, and after the folder's removal at exit, where it warns)
+    return {"jit": True, "compiler": "shell", "jit_name": "jit", "jit_cleanup": False,
+            "jit_options": {"compiler": " ".join(cmd), "flags": list(JIT_FLAGS), "verbose": False,
+                            "directory": folder, "cleanup": False}}
+
+
+_JIT_FOLDER: list[str] = []
+
+
+def jit_folder() -> str:
+    """This process's private temporary folder for the compiler's files, removed when the
+    process that made it exits; worker processes forked after the first call share it (call it
+    before forking: a forked worker's exit runs no clean-up)."""
+    if not _JIT_FOLDER:
+        import atexit
+        import shutil
+        import tempfile
+
+        folder, owner = tempfile.mkdtemp(prefix="winchopt-jit-"), os.getpid()
+        atexit.register(lambda: os.getpid() == owner and shutil.rmtree(folder, True))
+        _JIT_FOLDER.append(folder + os.sep)
+    return _JIT_FOLDER[0]
+
+
+@contextmanager
+def jit_workdir():
+    """The block run in jit_folder() when a compiler is found: CasADi's just-in-time code
+    generator writes its C source to the working directory whatever the options say, at the
+    construction of a compiled integrator and of its derivatives (the sensitivity integrators,
+    built with the Jacobian or gradient Function that asks for them)."""
+    from ..ccompiler import jit_compiler
+
+    if jit_compiler() is None:
+        yield
+        return
+    here = os.getcwd()
+    os.chdir(jit_folder())
+    try:
+        yield
+    finally:
+        os.chdir(here)
+
+
+def cvodes(name: str, dae, t0: float, grid, opts: dict[str, Any], *, compiled: bool = False):
+    """ca.integrator(name, "cvodes", ...) with ``opts``; ``compiled``: with jit_options() (build
+    its derivatives inside jit_workdir()), the virtual machine's integrator, with a warning, when
+    the compiler fails."""
+    import casadi as ca
+
+    if compiled:
+        jit = jit_options()
+        if jit:
+            try:
+                with jit_workdir():
+                    return ca.integrator(name, "cvodes", dae, t0, grid, {**opts, **jit})
+            except RuntimeError as exc:  # the compiler failed: the same integrator, uncompiled
+                import warnings
+
+                last = str(exc).strip().splitlines()[-1][:200] if str(exc).strip() else type(exc).__name__
+                warnings.warn(f"the C compiler failed on {name} ({last}); it runs in CasADi's virtual machine",
+                              RuntimeWarning, stacklevel=2)
+    return ca.integrator(name, "cvodes", dae, t0, grid, opts)
 
 
 def integrate(model: Model, t_end: float, *, rtol: float, atol: float, dt: float = OUTPUT_STEP, dae=None, p=None):

@@ -18,6 +18,7 @@ import zipfile
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
+from ..ccompiler import compiler  # noqa: F401 - the FMU's compiler, imported from here by the export and tests
 from ..errors import OutputError
 from .fmu import UNITS, FmuModel
 
@@ -39,17 +40,6 @@ def fmi_platform(version: str) -> tuple[str, str]:
     else:
         raise OutputError(f"--fmu: building the FMU binary is supported on Linux and macOS (this is {sys.platform})")
     return (fmi2 if version == "2" else f"{arch}-{os_name}"), suffix
-
-
-def compiler() -> list[str] | None:
-    """The C compiler command for the FMU binary ($CC, else gcc on PATH), or None."""
-    import shlex
-
-    if os.environ.get("CC"):
-        cmd = shlex.split(os.environ["CC"])
-        return cmd if cmd and shutil.which(cmd[0]) else None
-    gcc = shutil.which("gcc")
-    return [gcc] if gcc else None
 
 
 def _fmi_headers() -> Path:
