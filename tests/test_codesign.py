@@ -38,7 +38,7 @@ def dynamics(optimum):
     return fun, VARIABLES, u0, jac
 
 
-@pytest.mark.parametrize("name", ["gas_volume", "ki", "horizon"])
+@pytest.mark.parametrize("name", ["gas_volume", "ki", "horizon", "kx", "feedforward", "gear_ratio"])
 def test_efficiency_gradient_matches_central_differences(dynamics, name):
     fun, variables, u0, jac = dynamics
     i = variables.index(name)
@@ -66,6 +66,22 @@ def test_speed_constraint_gradient_matches_central_differences(dynamics):
         fd = (float(fun(up)[1][0]) - float(fun(um)[1][0])) / (2 * h)
         exact = float(jac[1][0, i])
         assert abs(fd - exact) <= 1e-4 * abs(exact), (name, fd, exact)
+
+
+def test_p_min_gradient_matches_central_differences(dynamics):
+    """p_min moves the ring pressure's lower limit and, through the static model's precharge
+    (p_min less 5 bar), the gas the bank starts with: dyn.ring_pressure.min's gradient."""
+    fun, variables, u0, jac = dynamics
+    i = variables.index("p_min")
+    h = 1e-3
+    up, um = u0.copy(), u0.copy()
+    up[i] += h
+    um[i] -= h
+    ring_min = 1  # dyn.ring_pressure.min[11]
+    fd = (float(fun(up)[1][ring_min]) - float(fun(um)[1][ring_min])) / (2 * h)
+    exact = float(jac[1][ring_min, i])
+    assert exact > 0.0  # a higher p_min is a tighter lower limit
+    assert abs(fd - exact) <= 1e-4 * abs(exact), (fd, exact)
 
 
 def test_pump_setting_gradients_match_central_differences(dynamics):
@@ -98,7 +114,7 @@ def test_realisations_side_by_side_are_the_dynamic_function_over_both_seeds(opti
 
     seeds, length = (11, 12), 2.0
     whole = dynamic_function(optimum, seeds=seeds, length=length)[0]
-    u0 = np.array([1.05, 1.1, 0.9, 1.2, 1.1, 1.02])
+    u0 = np.array([1.05, 1.1, 0.9, 1.2, 1.1, 1.02, 1.05, 0.95, 1.01, 0.99])
     U = ca.MX.sym("U", len(VARIABLES))
     ref_v = [np.array(v).ravel() for v in whole(u0)[:3]]
     with jit_workdir():
@@ -304,7 +320,8 @@ def test_a_co_design_of_another_design_is_dropped_with_a_note(optimum, tmp_path)
 
 
 @pytest.mark.parametrize("field, value", [("gains_co_design.kp", -1.0), ("gains_co_design.horizon", 30.0),
-                                         ("gains_co_design.kx", "fast"), ("pump_setting_co_design", 4e7)])
+                                         ("gains_co_design.kx", "fast"), ("gains_co_design.feedforward", 3.0),
+                                         ("pump_setting_co_design", 4e7)])
 def test_bad_stored_co_design_is_one_line_exit_2(optimum, tmp_path, field, value):
     def edit(data):
         block = data["co_design"]
@@ -341,26 +358,41 @@ def test_report_of_a_co_designed_file_is_the_co_designed_design_with_its_constra
 
 
 def test_static_rules_of_the_nlp_are_the_design_rules(optimum):
-    """At the design's gas volume and the practice DR band the NLP's static constraints are the
-    estimate's own rule checks; a DR setting 3 bar higher stores the heave energy over a band
-    3 bar narrower, so the same gas no longer meets accumulator.energy."""
+    """At the design's gas volume, practice DR band, gear ratio and p_min the NLP's static
+    constraints are the estimate's own rule checks; a DR setting 3 bar higher stores the heave
+    energy over a band 3 bar narrower, so the same gas no longer meets accumulator.energy; a
+    higher gear ratio speeds the motors and eases their torque; the figures the dynamics read
+    are the estimate's."""
     from winchopt.catalog import load_rule_set
-    from winchopt.codesign.nlp import static_rules
+    from winchopt.codesign.nlp import STATIC_FIGURES, static_rules
 
-    fn, ids = static_rules(optimum)
-    assert ids == ["accumulator.energy", "accumulator.oil_volume", "accumulator.piston_speed"]
+    fn, ids, figures = static_rules(optimum)
+    assert {"accumulator.energy", "accumulator.oil_volume", "accumulator.piston_speed", "drive.motor.speed",
+            "drive.motor.torque", "accumulator.pressure_band"} <= set(ids)
     v0, vp = float(optimum.figures["gas_volume"]), float(optimum.figures["piston_volume"])
     band = load_rule_set("practice").value("dr_pressure_band")
-    g = np.array(fn(v0, vp, band)).ravel()
+    i, p1 = float(optimum.design.gear_ratio), float(optimum.design.p_min)
+    g = np.array(fn(v0, vp, band, i, p1)).ravel()
     checks = {c.id: c for c in optimum.checks}
     for gid, gv in zip(ids, g):
         c = checks[gid]
         util = c.value / c.limit - 1.0 if c.sense == "<=" else 1.0 - c.value / c.limit
         assert gv == pytest.approx(util, abs=1e-9)
-    assert float(fn(v0, vp, band + 3e5)[0]) > float(fn(v0, vp, band)[0]) + 0.01
+    at = {k: ids.index(k) for k in ids}
+    assert float(fn(v0, vp, band + 3e5, i, p1)[at["accumulator.energy"]]) > g[at["accumulator.energy"]] + 0.01
     # half the piston volume: the oil no longer fits and the pistons run twice as fast
-    g_half = np.array(fn(v0, 0.5 * vp, band)).ravel()
-    assert g_half[1] > g[1] + 0.5 and g_half[2] == pytest.approx(2.0 * (g[2] + 1.0) - 1.0, rel=1e-9)
+    g_half = np.array(fn(v0, 0.5 * vp, band, i, p1)).ravel()
+    assert g_half[at["accumulator.oil_volume"]] > g[at["accumulator.oil_volume"]] + 0.5
+    assert g_half[at["accumulator.piston_speed"]] == pytest.approx(2.0 * (g[at["accumulator.piston_speed"]] + 1.0) - 1.0, rel=1e-9)
+    # a 5 % higher gear ratio: the motors turn 5 % faster at the same line speed and need 5 % less torque
+    g_i = np.array(fn(v0, vp, band, 1.05 * i, p1)).ravel()
+    assert g_i[at["drive.motor.speed"]] + 1.0 == pytest.approx(1.05 * (g[at["drive.motor.speed"]] + 1.0), rel=1e-9)
+    assert g_i[at["drive.motor.torque"]] < g[at["drive.motor.torque"]]
+    # the figures the dynamics read follow: the precharge is p_min less the 5 bar practice offset
+    fig = dict(zip(STATIC_FIGURES, np.array(figures(v0, vp, band, i, p1 - 2e5)).ravel()))
+    assert fig["precharge"] == pytest.approx(p1 - 2e5 - 5e5, abs=1e-6)
+    assert dict(zip(STATIC_FIGURES, np.array(figures(v0, vp, band, i, p1)).ravel()))["total_mass"] == \
+        pytest.approx(float(optimum.figures["total_mass"]), rel=1e-12)
 
 
 def test_rounded_bank_exchanges_a_bottle_for_a_piston_when_the_oil_no_longer_fits(optimum):
@@ -422,13 +454,26 @@ def test_every_leaf_starts_from_its_repaired_bank_and_controller(optimum):
     from winchopt.dynamics.params import params_from_estimate
     from winchopt.dynamics.tuning import choose_gains
 
+    from dataclasses import replace
+
+    from winchopt.estimate import estimate
+
     plain = SimpleNamespace(unrepaired=None, estimate=optimum)
     assert _start_of(plain, None) == (plain, None)
-    unrepaired = SimpleNamespace(unrepaired=None, estimate=object())
+    # the leaf at the designer's margins: its own gear ratio and a p_min 4 bar higher
+    d = optimum.design
+    static = estimate(optimum.requirements, replace(d, gear_ratio=1.01 * d.gear_ratio, p_min=d.p_min + 4e5))
+    unrepaired = SimpleNamespace(unrepaired=None, estimate=static)
     repaired = SimpleNamespace(unrepaired=unrepaired, estimate=optimum)
     leaf, start = _start_of(repaired, None)
     assert leaf is unrepaired
-    assert start == sequential_variables(optimum, choose_gains(params_from_estimate(optimum)))
+    seq = sequential_variables(optimum, choose_gains(params_from_estimate(optimum)))
+    # the repaired bank and controller on the leaf's drive and pressure band, the pumps' setting
+    # raised to the leaf's p_min + the 5 bar DR band (the repaired one is its own p_min + 5 bar)
+    assert {k: v for k, v in start.items() if k not in ("gear_ratio", "p_min", "pump_setting")} == \
+        {k: v for k, v in seq.items() if k not in ("gear_ratio", "p_min", "pump_setting")}
+    assert (start["gear_ratio"], start["p_min"]) == (static.design.gear_ratio, static.design.p_min)
+    assert start["pump_setting"] == pytest.approx(d.p_min + 4e5 + 5e5, abs=1e-3)
     assert start["gas_volume"] == pytest.approx(float(optimum.figures["gas_volume"]), rel=1e-12)
 
 

@@ -41,7 +41,7 @@ def test_compiled_realisation_gives_the_virtual_machines_numbers(optimum, tmp_pa
     from winchopt.dynamics.simulate import jit_folder
 
     monkeypatch.chdir(tmp_path)
-    u = np.array([1.05, 1.1, 0.9, 1.2, 1.1, 1.02])
+    u = np.array([1.05, 1.1, 0.9, 1.2, 1.1, 1.02, 1.05, 0.95, 1.01, 0.99])
     assert len(u) == len(VARIABLES)
     v_c, j_c = _values_and_jacobian(dynamic_function(optimum, seeds=(11,), length=2.0, compiled=True)[0], u)
     v_v, j_v = _values_and_jacobian(dynamic_function(optimum, seeds=(11,), length=2.0, compiled=False)[0], u)

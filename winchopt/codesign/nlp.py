@@ -41,9 +41,22 @@ from typing import Any
 
 import numpy as np
 
-VARIABLES = ("gas_volume", "piston_volume", "kp", "ki", "horizon", "pump_setting")
+VARIABLES = ("gas_volume", "piston_volume", "kp", "ki", "horizon", "pump_setting", "kx", "feedforward", "gear_ratio",
+             "p_min")
 BANK = ("gas_volume", "piston_volume")
-"""The bank's variables: fixed in the second stage (the bank as built)."""
+"""The bank's variables (a larger bank is the feasible start's second lever)."""
+HARDWARE = BANK + ("gear_ratio", "p_min")
+"""The variables fixed in the second stage: the hardware as built (the bank rounded to whole
+units, the gearbox, the ring's pressure band)."""
+SECOND_STAGE = ("kx", "feedforward")
+"""The controller's variables only the second stage moves (the first holds them at its start):
+the swivel-loop and feed-forward gains hardly move the constraints the mass depends on, and
+with only the efficiency's tie-break of the first stage's objective on them, L-BFGS stepped
+them (and kp, ki with them) to three times their values, out of the feasible set it had nearly
+converged in (10 t: 60 iterations without convergence).  The second stage's objective is the
+efficiency itself."""
+OFFSETS = ("pump_setting", "p_min")
+"""The pressures, scaled as offsets from the sequential value in units of the accumulator band."""
 GRID_STEP = 0.05
 """Sampling of the path constraints [s] (the model's fastest closed-loop mode of interest, the
 speed loop, is ~2 Hz; 20 samples per second see its peaks within ~1 %)."""
@@ -57,9 +70,13 @@ HELD_OUT = (101, 102, 103, 104, 105)
 LENGTH = 30.0
 """Seconds of full sea per optimised realisation, between ramps of one Tp [s]."""
 EFFICIENCY_TIE = 1e-3
-BOUNDS = {"gas_volume": (0.3, 3.0), "piston_volume": (0.3, 5.0), "kp": (0.2, 5.0), "ki": (0.05, 20.0), "horizon": (0.0, 4.0)}
+BOUNDS = {"gas_volume": (0.3, 3.0), "piston_volume": (0.3, 5.0), "kp": (0.2, 5.0), "ki": (0.05, 20.0), "horizon": (0.0, 4.0),
+          "kx": (0.25, 2.0), "feedforward": (0.0, 1.5), "gear_ratio": (0.5, 2.0), "p_min": (0.5, 1.5)}
 """Bounds of the scaled variables (multiples of the sequential value; the horizon in multiples
-of the sensor lag); the pump setting's are pump_setting_bounds'."""
+of the sensor lag; p_min in bands from the sequential one; the swivel-loop gain kx at most
+twice the tuned one, whose inner loop the pole placement puts well below the servo valve's
+bandwidth); the pump setting's are pump_setting_bounds'.  The static rules bound the gear
+ratio and p_min well inside theirs."""
 
 
 def scaled(name: str, value, ref: dict, band: float):
@@ -67,26 +84,27 @@ def scaled(name: str, value, ref: dict, band: float):
     pump setting its offset from the sequential one in units of the accumulator band p_max -
     p_min (1 at the sequential design either way: a 1 % multiple of 290 bar would be a tenth of
     the band, a step IPOPT takes too coarsely)."""
-    if name == "pump_setting":
+    if name in OFFSETS:
         return 1.0 + (value - ref[name]) / band
     return value / ref[name]
 
 
 def unscaled(name: str, u, ref: dict, band: float):
     """The inverse of ``scaled``: the value [SI] of the NLP's variable ``u``."""
-    if name == "pump_setting":
+    if name in OFFSETS:
         return ref[name] + (u - 1.0) * band
     return u * ref[name]
 
 
 def pump_setting_bounds(p) -> tuple[float, float]:
-    """Scaled bounds of the pump's DR setting p_set: at least the sequential setting (p_1 plus
-    the DR controller's band, so the pumps still give full flow at p_1, where the static rules
-    size the hoist: docs/drive-chain.md s.2); at most p_max less the DR band (the pumps stop
-    delivering below the bank's top, not at the relief)."""
+    """Scaled bounds of the pump's DR setting p_set: at least the lowest p_min's plus the DR
+    band (the constraint codesign.pump_setting holds it at least p_1 plus the band, so the
+    pumps still give full flow at p_1, where the static rules size the hoist:
+    docs/drive-chain.md s.2); at most p_max less the DR band (the pumps stop delivering below
+    the bank's top, not at the relief)."""
     band = p.p_max - p.p_min
     top = p.p_max - p.settings.pump_pressure_band
-    return 1.0, 1.0 + (top - p.pump_setpoint) / band
+    return BOUNDS["p_min"][0], 1.0 + (top - p.pump_setpoint) / band
 
 
 @dataclass
@@ -148,7 +166,7 @@ def dynamic_function(est, *, seeds=SEEDS, length=LENGTH, settings=None, gains=No
     a C compiler is found."""
     import casadi as ca
 
-    from ..dynamics.model import Gains, build
+    from ..dynamics.model import build
     from ..dynamics.params import ModelSettings, params_from_estimate
     from ..dynamics.simulate import ENERGY_SCALE, cvodes
     from ..dynamics.tuning import choose_gains
@@ -161,16 +179,23 @@ def dynamic_function(est, *, seeds=SEEDS, length=LENGTH, settings=None, gains=No
     s = (settings or ModelSettings()).replace(smooth_friction=True)
     p = params_from_estimate(est, s)
     g0 = gains or choose_gains(p)
-    lag = s.mru_delay + s.mru_filter_time
-    ref = {"gas_volume": p.gas_volume, "piston_volume": p.piston_volume, "kp": g0.kp, "ki": g0.ki, "horizon": lag,
-           "pump_setting": p.pump_setpoint}
+    ref = reference(p, g0, s)
     u = ca.SX.sym("u", len(VARIABLES) + knots)
     val = {k: unscaled(k, u[i], ref, p.p_max - p.p_min) for i, k in enumerate(VARIABLES)}
     # the pump's DR setting moves the operating point the run starts from (every pressure node
-    # at it, model.initial_state) as well as the pumps' flow law
-    symbolic = {"gas_volume": val["gas_volume"], "piston_volume": val["piston_volume"], "pump_setpoint": val["pump_setting"]}
+    # at it, model.initial_state) as well as the pumps' flow law; the gear ratio and p_min move
+    # the static model's precharge (p_min less the practice offset), the motors' speed limit and
+    # the gearbox's reflected inertia, read from the design's own figures (static_rules)
+    _, _, figures = static_rules(est)
+    fig = dict(zip(STATIC_FIGURES, ca.vertsplit(figures(val["gas_volume"], val["piston_volume"],
+                                                        val["pump_setting"] - val["p_min"], val["gear_ratio"],
+                                                        val["p_min"]))))
+    symbolic = {"gas_volume": val["gas_volume"], "piston_volume": val["piston_volume"], "pump_setpoint": val["pump_setting"],
+                "gear_ratio": val["gear_ratio"], "p_min": val["p_min"], "precharge": fig["precharge"],
+                "motor_n_max": fig["motor_n_max"],
+                "motor_inertia": p.motor_inertia - float(est.figures["gearbox_input_inertia"]) + fig["gearbox_input_inertia"]}
     ps = p.__class__(**{**p.__dict__, **symbolic})
-    gs = Gains(kp=val["kp"], ki=val["ki"], kx=g0.kx, tt=val["kp"] / val["ki"], source="co-design", horizon=val["horizon"])
+    gs = gains_of(val)
     req = est.requirements
     tol = 0.5 * s.pump_pressure_band
     band = p.p_max - p.p_min
@@ -182,14 +207,16 @@ def dynamic_function(est, *, seeds=SEEDS, length=LENGTH, settings=None, gains=No
             sc, s_case = _speed_case(est, seed, s)
             base = params_from_estimate(est, s_case)
             pk = base.__class__(**{**base.__dict__, **symbolic})
+            numeric = base
         else:
             sc = _scenario(est, (req.hs, req.tp), seed, length)
             pk = ps.__class__(**{**ps.__dict__, "settings": s.replace(mru_seed=int(seed))})  # the sensor seeded alike (as verify)
+            numeric = p
         line = sc.line_speed
         if knots:
             at = ca.DM(np.linspace(0.0, sc.t_end, knots))
             line = lambda t: ca.pw_lin(t, at, u[len(VARIABLES):])  # noqa: E731
-        m = build(pk, gs, sc.heave, line, initial=sc.initial, symbols=[u])
+        m = build(pk, gs, sc.heave, line, initial=sc.initial, symbols=[u], numeric=numeric)
         sig = {n: i for i, n in enumerate(m.output_names)}
         out = m.outputs(m.t, m.xs, u)
         flux = {n: m.quad[i] for i, n in enumerate(m.quad_names)}
@@ -214,20 +241,21 @@ def dynamic_function(est, *, seeds=SEEDS, length=LENGTH, settings=None, gains=No
         win = [k for k, t in enumerate(grid) if w0 <= t <= w1]
         duty = [k for k, t in enumerate(grid) if t >= w0]
         row = lambda name, idx: O[sig[name], idx]  # noqa: E731
-        n_max = p.motor_n_max
+        of_u = lambda e: ca.Function("of_u", [u], [e])(U)  # noqa: E731 - a design quantity (SX of u) beside the trajectory (MX)
+        n_max, p_min = of_u(pk.motor_n_max), of_u(pk.p_min)
         none = -ca.DM.ones(1, len(duty))  # a criterion the case does not check (verify.criteria)
         if speed_case:
             # the slot of the efficiency: the line speed reached, mean over the hold / command
             line_v = row("drum_speed", win) * row("layer_radius", win)
             eff = ca.sum2(line_v) / len(win) / float(sc.options["line_speed"])
             p_ring = row("p_ring", duty)
-            ring_min = (hoist_stall_pressure(pk) - p_ring) / band if seed == "hoist" else none
+            ring_min = (of_u(hoist_stall_pressure(pk)) - p_ring) / band if seed == "hoist" else none
             ring_max = (p_ring - p.p_max - tol) / band if seed == "hoist" else (p_ring - pk.relief_full) / band
         else:
             z, zh = row("payload_z", win), row("heave", win)
             mean = ca.sum2(z) / len(win)
             eff = 1.0 - ca.sqrt(ca.sum2((z - mean) ** 2) / len(win)) / ca.sqrt(ca.sum2(zh**2) / len(win))
-            ring_min = (p.p_min - tol - row("p_ring", duty)) / band
+            ring_min = (p_min - tol - row("p_ring", duty)) / band
             ring_max = (row("p_ring", duty) - p.p_max - tol) / band
         # the piston off its stops, every case (paying out, the relief must take the load's energy
         # before the oil fills the pistons): the oil within the volumes where the stop gate is
@@ -317,52 +345,44 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
     """The NLP of ``codesign`` on the realisations' dynamic function ``fun``."""
     import casadi as ca
 
-    from ..catalog import get_catalog
+    from ..catalog import load_rule_set
     from ..dynamics.verify import LINE_SPEED_REACHED
 
     t0 = time.perf_counter()
     req = est.requirements
-    f = est.figures
-    cat = get_catalog()
-    des = est.design
-    piston = cat.accumulator(des.accumulator_id)
-    bottle = cat.accumulator(des.bottle_id) if getattr(des, "bottle_id", None) else piston
-    # the bank's mass, linear in its gas and piston volumes: bottles for the gas beyond the
-    # pistons', pistons (gas and oil alike) for the oil
-    kg_per_m3 = float(bottle.mass) / float(bottle.gas_volume)
-    kg_per_m3_piston = float(piston.mass) / float(piston.gas_volume) - kg_per_m3
-    mass0 = float(objective_value if objective_value is not None else f["total_mass"])
+    mass0 = float(objective_value if objective_value is not None else est.figures["total_mass"])
     band = p.p_max - p.p_min
     U = ca.MX.sym("U", len(VARIABLES))
     eta = ca.MX.sym("eta")  # epigraph of the mean (worst, controller_only) efficiency: no integration in the objective's gradient
     out = fun(U)
     eff, ks, relief = out[0], out[1], out[2]
-    v0 = unscaled("gas_volume", U[0], ref, band)
-    vp = unscaled("piston_volume", U[1], ref, band)
-    p_set = unscaled("pump_setting", U[VARIABLES.index("pump_setting")], ref, band)
-    mass = mass0 + kg_per_m3 * (v0 - ref["gas_volume"]) + kg_per_m3_piston * (vp - ref["piston_volume"])
+    v = {k: unscaled(k, U[i], ref, band) for i, k in enumerate(VARIABLES)}
+    v0, vp, p_set, p1, ratio = v["gas_volume"], v["piston_volume"], v["pump_setting"], v["p_min"], v["gear_ratio"]
+    rules_fn, rule_ids, figures = static_rules(est)
+    mass_of = mass_function(est, ref, figures, mass0)
+    mass = mass_of(v0, vp, p_set - p1, ratio, p1)
     J = -eta if controller_only else mass / mass0 - EFFICIENCY_TIE * eta
     need = req.ahc_efficiency
-    rules_fn, rule_ids = static_rules(est)
     b = backoff or {}
     # the back-offs are the sea's: a realisation spread, which the deterministic speed cases have not
     sea = [k for k, c in enumerate(seeds) if c not in SPEED_CASES]
     fast = [k for k, c in enumerate(seeds) if c in SPEED_CASES]
     b_ks = ca.DM([b.get(n.split("[", 1)[0], 0.0) if n.split("[", 1)[1][:-1] not in SPEED_CASES else 0.0 for n in names])
     eff_sea = ca.vertcat(*[eff[k] for k in sea])
-    g = ca.vertcat(rules_fn(v0, vp, p_set - p.p_min),
+    dr_band = load_rule_set("practice").value("dr_pressure_band")
+    g = ca.vertcat(rules_fn(v0, vp, p_set - p1, ratio, p1), (p1 + dr_band - p_set) / band,
                    need + b.get("dyn.ahc.efficiency", 0.0) - eff_sea,
                    *[LINE_SPEED_REACHED - eff[k] for k in fast], ks + b_ks, *[relief[k] for k in sea],
                    eta - eff_sea if controller_only else eta - ca.sum1(eff_sea) / eff_sea.numel())
-    gnames = rule_ids + [f"dyn.ahc.efficiency[{seeds[k]}]" for k in sea] \
+    gnames = rule_ids + ["codesign.pump_setting"] + [f"dyn.ahc.efficiency[{seeds[k]}]" for k in sea] \
         + [f"dyn.line_speed.reached[{seeds[k]}]" for k in fast] + names \
         + [f"dyn.relief.energy[{seeds[k]}]" for k in sea] \
         + ([f"epigraph.worst_efficiency[{seeds[k]}]" for k in sea] if controller_only else ["epigraph.mean_efficiency"])
     lo_set, hi_set = pump_setting_bounds(p)
     lbx = [BOUNDS[k][0] if k in BOUNDS else lo_set for k in VARIABLES] + [0.0]
     ubx = [BOUNDS[k][1] if k in BOUNDS else hi_set for k in VARIABLES] + [1.0]
-    if controller_only:  # the bank as built
-        for k in BANK:
+    if controller_only:  # the hardware as built
+        for k in HARDWARE:
             lbx[VARIABLES.index(k)] = ubx[VARIABLES.index(k)] = 1.0
     solver = ca.nlpsol("codesign", "ipopt", {"x": ca.vertcat(U, eta), "f": J, "g": g},
                        {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": max_iter,
@@ -376,8 +396,10 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
                         "ipopt.acceptable_tol": 1e-3, "ipopt.acceptable_iter": 3, "ipopt.acceptable_constr_viol_tol": 1e-3,
                         "ipopt.mu_strategy": "adaptive", **(ipopt_options or {})})
     u0 = [1.0] * len(VARIABLES) if start is None else \
-        [1.0 if k in BANK and controller_only else scaled(k, start[k], ref, band) for k in VARIABLES]
-    if not controller_only:
+        [1.0 if k in HARDWARE and controller_only else scaled(k, start[k], ref, band) for k in VARIABLES]
+    if not controller_only:  # the second stage's own variables held at the start
+        for k in SECOND_STAGE:
+            lbx[VARIABLES.index(k)] = ubx[VARIABLES.index(k)] = u0[VARIABLES.index(k)]
         e_min = np.array([LINE_SPEED_REACHED if c in SPEED_CASES else need + b.get("dyn.ahc.efficiency", 0.0) for c in seeds])
         u0 = feasible_start(fun, u0, VARIABLES.index("pump_setting"), hi_set, PHASE1_STEP / band,
                             np.array(b_ks).ravel(), e_min, tries=6, bank=[VARIABLES.index(v) for v in BANK])
@@ -400,12 +422,36 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
     rows = [{"id": n, "value": float(v), "multiplier": float(m), "binding": bool(v > -1e-3 and m > 1e-4)}
             for n, v, m in zip(gnames, gv, lam)]
     variables = {k: float(unscaled(k, x[i], ref, band)) for i, k in enumerate(VARIABLES)}
-    obj = mass0 + kg_per_m3 * (variables["gas_volume"] - ref["gas_volume"]) \
-        + kg_per_m3_piston * (variables["piston_volume"] - ref["piston_volume"])
+    obj = float(mass_of(variables["gas_volume"], variables["piston_volume"], variables["pump_setting"] - variables["p_min"],
+                        variables["gear_ratio"], variables["p_min"]))
     res = CoDesign(bool(st["success"]) or st["return_status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level"),
                    str(st["return_status"]), variables, dict(ref), float(obj), mass0, rows, int(st["iter_count"]),
                    time.perf_counter() - t0)
     return res
+
+
+def mass_function(est, ref: dict[str, float], figures, mass0: float):
+    """A CasADi Function of static_rules' STATIC_SYMBOLS -> the design's total mass [kg], equal
+    to ``mass0`` at the reference variables ``ref`` (SI): the static model's total mass
+    (``figures``: the gearbox and what else the gear ratio and p_min size) with the bank's own
+    mass linear in its gas and piston volumes, bottles for the gas beyond the pistons', pistons
+    (gas and oil alike) for the oil, at the catalogue's mass per litre of the design's units."""
+    import casadi as ca
+
+    from ..catalog import get_catalog
+
+    cat = get_catalog()
+    des = est.design
+    piston = cat.accumulator(des.accumulator_id)
+    bottle = cat.accumulator(des.bottle_id) if getattr(des, "bottle_id", None) else piston
+    kg_per_m3 = float(bottle.mass) / float(bottle.gas_volume)
+    kg_per_m3_piston = float(piston.mass) / float(piston.gas_volume) - kg_per_m3
+    x = [ca.SX.sym(n) for n in STATIC_SYMBOLS]
+    at_ref = [ref["gas_volume"], ref["piston_volume"], ref["pump_setting"] - ref["p_min"], ref["gear_ratio"], ref["p_min"]]
+    total = STATIC_FIGURES.index("total_mass")
+    mass = (mass0 + kg_per_m3 * (x[0] - ref["gas_volume"]) + kg_per_m3_piston * (x[1] - ref["piston_volume"])
+            + figures(*x)[total] - figures(*at_ref)[total])
+    return ca.Function("mass", x, [mass], list(STATIC_SYMBOLS), ["mass"])
 
 
 PHASE1_STEP = 2e5
@@ -493,17 +539,27 @@ def calibration_backoff(est, *, settings=None, gains=None, start: dict[str, floa
     return backoff_spread(samples)
 
 
+STATIC_SYMBOLS = ("gas_volume", "piston_volume", "dr_band", "gear_ratio", "p_min")
+"""The inputs of static_rules' Functions: the bank's installed gas and piston volumes [m3], the
+pumps' DR band above p_min (p_set - p_min) [Pa], the gear ratio [-] and p_min [Pa]."""
+STATIC_FIGURES = ("precharge", "motor_n_max", "gearbox_input_inertia", "total_mass")
+"""The static model's figures the dynamics and the objective read from static_rules."""
+
+
 def static_rules(est):
-    """(a CasADi Function (V0 [m3], piston volume [m3], DR band [Pa]) -> the scaled constraint
-    g <= 0 of every static rule that depends on them, those rules' ids): the design's own rule
-    expressions (winchopt.estimate.design_figures -> model.winch_figures, rules.rule_expressions)
-    with the bank's installed gas volume, its piston volume (the piston area in proportion, the
-    pistons being of the design's size) and the practice rule set's DR band (pump setting = p_1 +
-    band, docs/drive-chain.md s.2) as symbols, so the static rules hold at the co-designed
-    values as the sizing checks them (accumulator.energy: the bank stores the heave energy from
-    the pump setting up to p_max; accumulator.oil_volume: its oil at the relief's full-open
-    pressure fits in the pistons; accumulator.piston_speed: the pistons' area keeps the peak
-    flow's speed)."""
+    """(a CasADi Function of STATIC_SYMBOLS -> the scaled constraint g <= 0 of every static rule
+    that depends on them, those rules' ids, a Function of STATIC_SYMBOLS -> the STATIC_FIGURES):
+    the design's own figures and rule expressions (winchopt.estimate.design_figures ->
+    model.winch_figures, rules.rule_expressions) with the bank's installed gas volume, its piston
+    volume (the piston area in proportion, the pistons being of the design's size), the practice
+    rule set's DR band (pump setting = p_1 + band, docs/drive-chain.md s.2), the gear ratio and
+    p_min as symbols, so the static rules hold at the co-designed values as the sizing checks
+    them (accumulator.energy: the bank stores the heave energy from the pump setting up to p_max;
+    accumulator.oil_volume: its oil at the relief's full-open pressure fits in the pistons;
+    accumulator.piston_speed: the pistons' area keeps the peak flow's speed; the drive's speed
+    and torque rules at the gear ratio and p_min), and the dynamics see the same precharge
+    (p_min less the practice offset), motor speed limit and gearbox inertia.  The total mass
+    counts the bank at the design's (the NLP adds the bank's own, linear in its volumes)."""
     import dataclasses
 
     import casadi as ca
@@ -516,20 +572,38 @@ def static_rules(est):
                             cat.tube(des.pressure_tube_id), cat.tube(des.return_tube_id))
     req = est.requirements
     rules, practice = load_rule_set(req.rule_set), load_rule_set("practice")
-    v0, vp, dp = ca.SX.sym("gas_volume"), ca.SX.sym("piston_volume"), ca.SX.sym("dr_band")
+    sym = [ca.SX.sym(n) for n in STATIC_SYMBOLS]
+    v0, vp, dp, i, p1 = sym
     practice = dataclasses.replace(practice, values={**practice.values, "dr_pressure_band": dp})
     base = _est.part_values(parts_used)
     parts = dict(base, bank_gas_volume=v0, bank_piston_volume=vp,
                  bank_piston_area=base["bank_piston_area"] * vp / base["bank_piston_volume"])
-    _, exprs = _est.design_figures(req, rules, practice, _est.design_values(est.design), parts, cat)
-    keep = [e for e in exprs if ca.depends_on(ca.SX(e.constraint()), ca.vertcat(v0, vp, dp))]
-    return (ca.Function("static_rules", [v0, vp, dp], [ca.vertcat(*[e.constraint() for e in keep])]),
-            [e.id for e in keep])
+    values = dict(_est.design_values(est.design), gear_ratio=i, p_min=p1)
+    f, exprs = _est.design_figures(req, rules, practice, values, parts, cat)
+    keep = [e for e in exprs if ca.depends_on(ca.SX(e.constraint()), ca.vertcat(*sym))]
+    return (ca.Function("static_rules", sym, [ca.vertcat(*[e.constraint() for e in keep])], list(STATIC_SYMBOLS), ["g"]),
+            [e.id for e in keep],
+            ca.Function("static_figures", sym, [ca.vertcat(*[ca.SX(f[k]) for k in STATIC_FIGURES])],
+                        list(STATIC_SYMBOLS), ["figures"]))
 
 
-def gains_of(v: dict[str, float], g0):
-    """The co-designed controller gains from the variables ``v`` (SI) and the sequential ``g0``
-    (its swivel-loop gain kx)."""
+def reference(p, g0, settings) -> dict[str, float]:
+    """The co-design's VARIABLES [SI] at the design of params ``p`` with the gains ``g0``: its
+    installed gas and piston volumes, the speed-PI gains, the delay compensation's horizon (the
+    sensor's delay plus filter time when the gains carry none), the pump setting, the swivel-loop
+    gain, the feed-forward gain (1 when the gains carry none), the gear ratio and p_min.  The
+    NLP's variables are scaled by these (scaled)."""
+    lag = settings.mru_delay + settings.mru_filter_time
+    return {"gas_volume": float(p.gas_volume), "piston_volume": float(p.piston_volume), "kp": float(g0.kp),
+            "ki": float(g0.ki), "horizon": float(g0.horizon if g0.horizon is not None else lag),
+            "pump_setting": float(p.pump_setpoint), "kx": float(g0.kx),
+            "feedforward": float(g0.feedforward if g0.feedforward is not None else 1.0),
+            "gear_ratio": float(p.gear_ratio), "p_min": float(p.p_min)}
+
+
+def gains_of(v: dict[str, Any]):
+    """The controller gains of the variables ``v`` (SI; numbers or symbols)."""
     from ..dynamics.model import Gains
 
-    return Gains(kp=v["kp"], ki=v["ki"], kx=g0.kx, tt=v["kp"] / v["ki"], source="co-design", horizon=v["horizon"])
+    return Gains(kp=v["kp"], ki=v["ki"], kx=v["kx"], tt=v["kp"] / v["ki"], source="co-design", horizon=v["horizon"],
+                 feedforward=v["feedforward"])

@@ -99,7 +99,7 @@ def known_sea_command(est, variables, gains, seed, length, t_end, knots, setting
     s = (settings or ModelSettings()).replace(mru_seed=int(seed), pump_setpoint=float(variables["pump_setting"]),
                                               smooth_friction=True)
     sc = _scenario(est, (est.requirements.hs, est.requirements.tp), seed, length)
-    res = simulate(est, sc, settings=s, gains=gains_of(variables, gains))
+    res = simulate(est, sc, settings=s, gains=gains_of(variables))
     at = np.linspace(0.0, t_end, knots)
     t = np.asarray(res.t)
     return np.interp(at, t, np.asarray(res.signals["heave_speed_measured"]) - np.asarray(res.signals["heave_speed"]))
@@ -122,7 +122,7 @@ def _standard_model_check(est, variables, gains, seed, length, t_end, command, s
     sc = _scenario(est, (est.requirements.hs, est.requirements.tp), seed, length)
     at, vals = ca.DM(np.linspace(0.0, t_end, len(command))), ca.DM(command)
     sc_ol = replace(sc, line_speed=lambda t: ca.pw_lin(t, at, vals))
-    g = gains_of(variables, gains)
+    g = gains_of(variables)
     out = {}
     for name, scen in (("co_design", sc), ("open_loop", sc_ol)):
         res = simulate(est, scen, settings=s, gains=g)

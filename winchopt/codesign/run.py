@@ -87,6 +87,18 @@ def rounded_bank(est, gas_volume: float, piston_volume: float | None = None):
     return out
 
 
+def with_hardware(est, variables: dict[str, float]):
+    """The design ``est`` with the co-design's gear ratio and p_min (``variables``, SI), and its
+    estimate (``est`` itself when neither changed); the bank is rounded_bank's."""
+    from ..estimate import estimate
+
+    d = est.design
+    ratio, p_min = float(variables["gear_ratio"]), float(variables["p_min"])
+    if ratio == float(d.gear_ratio) and p_min == float(d.p_min):
+        return est
+    return estimate(est.requirements, replace(d, gear_ratio=ratio, p_min=p_min))
+
+
 OTHER_LEAVES = 0
 """Other leaves co-designed by default when the leaf-ordering bound does not hold (each costs a
 co-design NLP; `size --co-design-leaves N`); past them the ordering is reported as not certified."""
@@ -98,10 +110,10 @@ class _Leaf:
 
     est: Any
     backoff: dict
-    gains: Any  # the start's tuned gains (their swivel-loop gain kx is kept)
+    gains: Any  # the start's tuned gains (the scale of the NLP's gain variables)
     cd: Any  # stage 1
     est_cd: Any  # the bank rounded to whole units
-    cd2: Any  # stage 2 (or the evaluation that made it unnecessary)
+    cd2: Any  # stage 2
     final: Any
 
     @property
@@ -112,7 +124,7 @@ class _Leaf:
 def _co_design_leaf(est, *, settings, max_iter, start=None) -> _Leaf:
     """The co-design NLP of one leaf from its static optimum ``est`` (the back-offs measured on
     the calibration realisations at the NLP's start), the bank rounded to whole units, and
-    stage 2 if the rounded bank needs it."""
+    stage 2 on the rounded hardware."""
     from ..dynamics.params import params_from_estimate
     from ..dynamics.tuning import choose_gains
     from ..errors import NumericalFailure
@@ -123,20 +135,17 @@ def _co_design_leaf(est, *, settings, max_iter, start=None) -> _Leaf:
     cd = codesign(est, settings=settings, gains=g_start, max_iter=max_iter, backoff=backoff, start=start)
     if not cd.ok:
         raise NumericalFailure(f"--co-design: the NLP stopped without a solution (IPOPT {cd.status} after {cd.iterations} iterations)")
-    est_cd = rounded_bank(est, cd.variables["gas_volume"], cd.variables["piston_volume"])
-    # second stage: the bank rounded up to whole bottles holds more gas than the mass optimum
-    # needs; on it, the controller and the pump setting are re-optimised for the worst training
-    # realisation's efficiency (the mass is settled, lexicographic: docs/co-design.md), but only
-    # when stage 1's controller and setting break a constraint on the rounded bank (its extra
-    # gas only helps the ring pressure, so mostly they still hold and the second solve is not run)
-    kept = codesign(est_cd, settings=settings, gains=g_start, backoff=backoff, controller_only=True, start=cd.variables,
-                    evaluate_only=True)
-    if kept.ok:
-        cd2 = final = kept
-    else:
-        cd2 = codesign(est_cd, settings=settings, gains=g_start, max_iter=max_iter, backoff=backoff,
-                       controller_only=True, start=cd.variables)
-        final = cd2 if cd2.ok else cd  # the first stage's controller on the rounded bank: kept, said so
+    est_cd = rounded_bank(with_hardware(est, cd.variables), cd.variables["gas_volume"], cd.variables["piston_volume"])
+    # second stage: on the hardware as built (the bank rounded up to whole units holds more gas
+    # than the mass optimum needs; the gear ratio and p_min of stage 1), the whole controller
+    # (the speed PI, the horizon, the pump setting, and the swivel-loop and feed-forward gains
+    # stage 1 held) is optimised for the worst training realisation's efficiency (the mass is
+    # settled, lexicographic: docs/co-design.md); when it fails, stage 1's controller is kept
+    cd2 = codesign(est_cd, settings=settings, gains=g_start, max_iter=max_iter, backoff=backoff,
+                   controller_only=True, start=cd.variables)
+    # (its status says whether it does; the comparison then checks it on every case either way)
+    final = cd2 if cd2.ok else codesign(est_cd, settings=settings, gains=g_start, backoff=backoff, controller_only=True,
+                                        start=cd.variables, evaluate_only=True)
     return _Leaf(est, backoff, g_start, cd, est_cd, cd2, final)
 
 
@@ -164,10 +173,19 @@ def _start_of(result, settings):
     from ..dynamics.params import params_from_estimate
     from ..dynamics.tuning import choose_gains
 
+    from ..catalog import load_rule_set
+
     leaf = result.unrepaired if result.unrepaired is not None else result
     if leaf is result:
         return leaf, None
-    return leaf, sequential_variables(result.estimate, choose_gains(params_from_estimate(result.estimate, settings)), settings)
+    start = sequential_variables(result.estimate, choose_gains(params_from_estimate(result.estimate, settings)), settings)
+    # the leaf's own gear ratio and p_min (the repair's margins moved them too, a little): the
+    # repaired bank and controller on the static optimum's drive, its pumps' setting at least
+    # p_min plus the DR band (codesign.pump_setting)
+    d = leaf.estimate.design
+    band = load_rule_set("practice").value("dr_pressure_band")
+    return leaf, dict(start, gear_ratio=float(d.gear_ratio), p_min=float(d.p_min),
+                      pump_setting=max(start["pump_setting"], float(d.p_min) + band))
 
 
 def co_design_sizing(result, *, settings=None, max_iter: int = 60, open_loop: bool = False, pins=None,
@@ -216,7 +234,7 @@ def co_design_sizing(result, *, settings=None, max_iter: int = 60, open_loop: bo
                                      f"{t['leaf'][1][1]} x {t['leaf'][1][0]} pumps", "static": t["static"],
                              "co_design": t["co_design"], **({"failed": t["failed"]} if "failed" in t else {})}
                             for t in tried]
-    g_cd = gains_of(best.final.variables, best.gains)
+    g_cd = gains_of(best.final.variables)
     seq, co = side_by_side(check_cases, [(seq_est, g_seq, HELD_OUT, settings),
                                          (best.est_cd, g_cd, HELD_OUT, (settings or ModelSettings()).replace(
                                              pump_setpoint=best.final.variables["pump_setting"]))])
@@ -269,16 +287,13 @@ def leaf_ordering_text(lo: dict[str, Any]) -> str:
 
 
 def sequential_variables(est, gains, settings=None) -> dict[str, float]:
-    """The co-design's variables (codesign.nlp.VARIABLES) at the design ``est`` with ``gains`` [SI]:
-    its installed gas, the speed-PI gains, the delay compensation's horizon (the sensor's delay
-    plus filter time when the gains carry none) and the design's pump setting."""
+    """The co-design's variables (codesign.nlp.VARIABLES, nlp.reference) at the design ``est``
+    with ``gains`` [SI]."""
     from ..dynamics.params import ModelSettings, params_from_estimate
+    from .nlp import reference
 
     s = settings or ModelSettings()
-    p = params_from_estimate(est, s)
-    horizon = gains.horizon if gains.horizon is not None else s.mru_delay + s.mru_filter_time
-    return {"gas_volume": float(p.gas_volume), "piston_volume": float(p.piston_volume), "kp": float(gains.kp),
-            "ki": float(gains.ki), "horizon": float(horizon), "pump_setting": float(p.pump_setpoint)}
+    return reference(params_from_estimate(est, s), gains, s)
 
 
 def co_design_block(est, cd, g_seq, est_cd, g_cd, seq=None, co=None, pump_setting=None, start=None,
@@ -336,7 +351,7 @@ def co_design_text(cd: dict[str, Any]) -> str:
     rows = [[k, f"{seq_v[k]:.5g}", f"{cd['sequential'][k]:.5g}", f"{cd['variables'][k]:.5g}", f"{final[k]:.5g}"]
             for k in cd["variables"]]
     lines.append(table(rows, ["variable [SI]", "sequential", "static optimum", "mass optimum",
-                              "co-design (bank rounded; stage 2 if it ran)"], "lrrrr"))
+                              "co-design (hardware as built, stage 2's controller)"], "lrrrr"))
     st = cd.get("start")
     if st:
         lines.append("NLP: the leaf and static rules of the static optimum at the designer's margins ("
@@ -349,13 +364,14 @@ def co_design_text(cd: dict[str, Any]) -> str:
     lines.append(table(rows, ["constraint", "g", "multiplier", ""], "lrrl"))
     c2 = cd.get("controller")
     if c2:
-        if str(c2["status"]).startswith("evaluated"):
-            lines.append("stage 2 not run: stage 1's controller and setting keep every constraint on the rounded bank "
-                         f"(largest g {max(c['value'] for c in c2['constraints'] if not c['id'].startswith('epigraph')):+.4f})")
-        else:
-            lines.append(f"stage 2, the rounded bank's controller for the worst training efficiency: {c2['status']}, "
+        if c2.get("ok"):
+            lines.append("stage 2, the whole controller (speed PI, horizon, pump setting, swivel-loop and feed-forward gains) "
+                         f"on the hardware as built for the worst training efficiency: {c2['status']}, "
                          f"{c2['iterations']} iterations; binding: "
                          + (", ".join(f"{c['id']} ({c['multiplier']:.3g})" for c in c2["constraints"] if c["binding"]) or "none"))
+        else:
+            lines.append(f"stage 2 stopped ({c2['status']} after {c2['iterations']} iterations): stage 1's controller and "
+                         "setting are kept on the hardware as built")
     if cd.get("backoff"):
         lines.append(f"back-off kept on the training realisations ({BACKOFF_QUANTILE} x the spread over {len(CALIBRATION)} "
                      "calibration realisations at the NLP's start, normalised as g): " + ", ".join(f"{k} {v:.4f}" for k, v in cd["backoff"].items()))

@@ -61,11 +61,17 @@ def stored_co_design(data, path, what: str = "--design") -> tuple[StoredCoDesign
                 or not 0.0 <= horizon <= 10.0:
             raise InputError(f"{where}.gains_co_design.horizon: {horizon!r:.40} is not a horizon in 0..10 s")
         horizon = float(horizon)
+    feedforward = g.get("feedforward")
+    if feedforward is not None:
+        if isinstance(feedforward, bool) or not isinstance(feedforward, (int, float)) or not math.isfinite(feedforward) \
+                or not 0.0 <= feedforward <= 2.0:
+            raise InputError(f"{where}.gains_co_design.feedforward: {feedforward!r:.40} is not a gain in 0..2")
+        feedforward = float(feedforward)
     d = block.get("design_co_design")
     if not isinstance(d, dict):
         raise InputError(f"{where}.design_co_design: missing or not an object")
     design = Design.from_dict(d)
-    gains = Gains(**values, source="co-design (from the design file)", horizon=horizon)
+    gains = Gains(**values, source="co-design (from the design file)", horizon=horizon, feedforward=feedforward)
     p_set = block.get("pump_setting_co_design")
     if p_set is not None:
         if isinstance(p_set, bool) or not isinstance(p_set, (int, float)) or not math.isfinite(p_set) \

@@ -85,11 +85,14 @@ class Gains:
     tt: float  # anti-windup tracking time [s]
     source: str = "tuning"
     horizon: Any = None  # delay-compensation prediction horizon [s]; None: the sensor lag (delay + filter time)
+    feedforward: Any = None  # gain on the torque feed-forward's swivel command [-]; None: 1 (the model-based command as it is)
 
     def to_dict(self) -> dict[str, Any]:
         out = {"kp": self.kp, "ki": self.ki, "kx": self.kx, "tt": self.tt, "source": self.source}
         if self.horizon is not None:
             out["horizon"] = self.horizon
+        if self.feedforward is not None:
+            out["feedforward"] = self.feedforward
         return out
 
 
@@ -204,14 +207,16 @@ def layer_radius_stepped(p: Params, wound):
     return drum.pitch_diameter(p.drum_diameter, p.rope_diameter, n, p.layer_rise) / 2.0
 
 
-def build(p: Params, gains: Gains, heave, line_speed_ref, *, initial: str = "startup", symbols=()) -> Model:
+def build(p: Params, gains: Gains, heave, line_speed_ref, *, initial: str = "startup", symbols=(),
+          numeric: Params | None = None) -> Model:
     """Build the model for a heave signal z_h(t) and an operator line-speed reference v(t)
     (callables of a CasADi symbol; both may be 0).  ``initial`` 'startup': accumulator at its
     precharge, lines at that pressure, payload hanging at rest; 'operating': every pressure
     node at the pump setpoint (the point the gains are checked at).  ``symbols``: CasADi SX
     symbols that ``p`` or ``gains`` carry (issue 17's co-design), extra inputs of ``outputs``
-    (a start state that depends on them, the pump setpoint, stays an SX expression of them)."""
-    m = symbolic_system(p, gains, heave, line_speed_ref, initial=initial)
+    (a start state that depends on them, the pump setpoint, stays an SX expression of them);
+    ``numeric``: the design in numbers for the state scales (symbolic_system)."""
+    m = symbolic_system(p, gains, heave, line_speed_ref, initial=initial, numeric=numeric)
     outputs = ca.Function("outputs", [m.t, m.xs, *symbols], [ca.vertcat(*m.outputs.values())])
     x0 = [v if isinstance(v, ca.SX) and not v.is_constant() else float(v) for v in m.x0]
     return Model(m.t, m.xs, m.ode, m.quad, m.state_names, m.scales, m.quad_names, outputs, list(m.outputs), x0)
@@ -427,6 +432,8 @@ def symbolic_system(p: Params, gains: Gains, heave=None, line_speed_ref=None, *,
     eff = ((1.0 - (1.0 - p.eta_gear) * wnp.tanh(wd_ref / s.friction_speed))
            * (1.0 - (1.0 - p.eta_mh) * wnp.tanh(wm_ref / (s.friction_speed * p.gear_ratio))))
     x_ff = tq_ff / (p.gear_ratio * eff * p.displacement * dp_meas)
+    if gains.feedforward is not None:  # the co-design's gain on it (issue 17)
+        x_ff = gains.feedforward * x_ff
     x_ref_u = x_ff + gains.kp * e + X["integral"]
     x_ref = smooth_clamp(x_ref_u, -1.0, 1.0, 0.01)
     d["integral"] = gains.ki * e + (x_ref - x_ref_u) / gains.tt

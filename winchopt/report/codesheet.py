@@ -147,10 +147,12 @@ def co_design_sheet(ws, cd: dict[str, Any]) -> None:
     row += 2
     stages = [("Stage 1, minimum mass", cd.get("constraints", []))]
     if isinstance(cd.get("controller"), dict):
-        if str(cd["controller"].get("status", "")).startswith("evaluated"):
-            title = "Stage 2 not run: stage 1's controller and setting on the rounded bank (constraints evaluated)"
+        c2 = cd["controller"]
+        if c2.get("ok"):
+            title = ("Stage 2, the whole controller (speed PI, horizon, pump setting, swivel-loop and feed-forward gains) "
+                     "on the hardware as built, for the worst training efficiency")
         else:
-            title = "Stage 2, the rounded bank's controller and pump setting for the worst training efficiency"
+            title = f"Stage 2 stopped ({c2.get('status')}): stage 1's controller kept on the hardware as built"
         stages.append((title, cd["controller"].get("constraints", [])))
     for title, constraints in stages:
         row = _constraint_rows(ws, row, title, constraints, cd.get("backoff"), ncol)
