@@ -502,10 +502,15 @@ def test_leaf_ordering_is_kept_exactly_when_no_other_leaf_can_be_lighter(optimum
 def test_co_design_sheet_names_each_case_by_its_own_criterion():
     """The Co-design sheet's text for a constraint of a full-speed load case is that case's
     criterion (the pay-out's ring limit is the relief's full-open pressure, the hoist's minimum
-    the stall pressure), and a sea constraint names its realisation."""
+    the stall pressure), a sea constraint names its realisation, a static rule is its title."""
     from winchopt.report.codesheet import _describe
 
     assert "relief's full-open" in _describe("dyn.ring_pressure.max[payout]")
     assert "stall pressure" in _describe("dyn.ring_pressure.min[hoist]")
     assert _describe("dyn.line_speed.reached[hoist]").startswith("mean line speed over the hold >= 95 %")
     assert _describe("dyn.ring_pressure.min[12]").endswith("(realisation seed 12)")
+    # the pay-out's piston stop is checked (the pistons hold the oil up to the relief's full-open pressure)
+    assert _describe("dyn.accumulator.piston_stop[payout]").startswith("accumulator piston off its end stops")
+    # a static rule by its title in the rule set
+    assert _describe("drive.motor.speed") == "static rule: motor speed at full line speed on layer 1, against the limit " \
+                                             "of the operating point"

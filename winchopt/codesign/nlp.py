@@ -1,37 +1,44 @@
 """The co-design NLP (issue 17, docs/co-design.md 'The NLP').
 
-Decision variables (scaled by the sequential design's values): installed gas volume V0 [m3], the
-speed-PI gains kp [s/rad] and ki [1/rad], the delay-compensation prediction horizon h [s]
+Decision variables (VARIABLES, scaled by the sequential design's values): installed gas volume
+V0 [m3] and piston volume [m3], the gear ratio [-] and p_min [Pa] (with it the precharge, p_min
+less the practice offset, through the static model's figure), the speed-PI gains kp [s/rad]
+and ki [1/rad], the delay-compensation prediction horizon h [s]
 (winchopt.dynamics.model.predicted_heave_speed; the sequential design uses h = delay + filter
-time) and the pumps' DR pressure setting p_set [Pa] (the sequential design's is p_1 + the DR
-band of 5 bar, docs/drive-chain.md s.2; scaled as its offset in units of the accumulator band).
-The leaf's catalogue choices, p_min, p_max and the precharge (the practice rule precharge =
-p_min - 5 bar), the gear ratio and the piston volume stay those of the sequential design.
+time), the swivel-loop gain kx [-], a gain on the torque feed-forward [-] and the pumps' DR
+pressure setting p_set [Pa] (the sequential design's is p_1 + the DR band of 5 bar,
+docs/drive-chain.md s.2; p_set and p_min scaled as offsets in units of the accumulator band).
+The leaf's catalogue choices and p_max stay those of the sequential design.
 
 Transcription: single shooting per realisation with CVODES (BDF, exact Jacobian) and its forward
-sensitivities (CasADi differentiates the integrator call; 5 directions, the start state a
-function of p_set), the trajectory sampled on a 0.05 s grid.  Chosen over collocation because
-the model is stiff (line modes near 20 Hz, the servo at 60 Hz) over a 50 s horizon: a
-collocation grid resolving them would carry ~10^6 variables, while the closed loop is stable, so
-single shooting over it is well conditioned and the NLP keeps five variables (Biegler, Nonlinear
-Programming, SIAM 2010, ch. 10).
+sensitivities (CasADi differentiates the integrator call; one direction a variable, the start
+state a function of p_set and the gear ratio; compiled to machine code where a C compiler is
+found, dynamics.simulate.jit_options), the trajectory sampled on a 0.05 s grid.  Chosen over
+collocation because the model is stiff (line modes near 20 Hz, the servo at 60 Hz) over a 50 s
+horizon: a collocation grid resolving them would carry ~10^6 variables, while the closed loop
+is stable, so single shooting over it is well conditioned and the NLP keeps ten variables
+(Biegler, Nonlinear Programming, SIAM 2010, ch. 10).
 
-Constraints: every static rule of the design that depends on V0 or on the DR band, from the
-design's own rule expressions with both as symbols (static_rules: accumulator.energy, the bank
-stores the heave energy between p_set and p_max; accumulator.oil_volume) and, along each
-trajectory, the verification's criteria (winchopt.dynamics.verify) as smooth maxima of the
-sampled path constraint (Kreisselmeier-Steinhauser, KS(g) = g_max + ln(sum exp(rho (g_k -
-g_max)))/rho, an upper bound of max g_k within ln(N)/rho; Kreisselmeier & Steinhauser 1979, IFAC
-Proc. 12(7)), each normalised by its limit: motor speed and speed demand <= the catalogue max;
-ring pressure within [p_min - tol, p_max + tol]; the accumulator oil inside the volumes where
-the stop gate is half shut (the verification's GATE_AT_STOP: piston off its stops); rope
-tension >= 5 % of the hanging weight; relief energy <= 2 % of the gross motor energy (energy
-integrals); compensation efficiency 1 - std(z_p)/rms(z_h) >= the requirement on
-every realisation.  The efficiency and the ring pressure limits keep a back-off on the training
-realisations (calibration_backoff), so that they hold on realisations not trained on.
-Objective: the design objective's mass, the accumulator at the bank's mass per litre of gas (its
-bottles), minus a tie-break of 1e-3 x the mean efficiency (the gains and the setting do not enter
-the mass; the tie-break picks the best controller among equal-mass designs).
+Constraints: every static rule of the design that depends on the bank, the DR band, the gear
+ratio or p_min, from the design's own rule expressions with them as symbols (static_rules:
+accumulator.energy, the bank stores the heave energy between p_set and p_max;
+accumulator.oil_volume; drive.motor.speed and .torque ...), p_set >= p_min + the DR band
+(codesign.pump_setting) and, along each trajectory, the verification's criteria
+(winchopt.dynamics.verify) as smooth maxima of the sampled path constraint
+(Kreisselmeier-Steinhauser, KS(g) = g_max + ln(sum exp(rho (g_k - g_max)))/rho, an upper bound
+of max g_k within ln(N)/rho; Kreisselmeier & Steinhauser 1979, IFAC Proc. 12(7)), each
+normalised by its limit: motor speed and speed demand <= the catalogue max; ring pressure
+within [p_min - tol, p_max + tol]; the accumulator oil inside the volumes where the stop gate is
+half shut (the verification's GATE_AT_STOP: piston off its stops); rope tension >= 5 % of the
+hanging weight; relief energy <= 2 % of the gross motor energy (energy integrals);
+compensation efficiency 1 - std(z_p)/rms(z_h) >= the requirement on every realisation.  The
+efficiency and the ring pressure limits keep a back-off on the training realisations
+(calibration_backoff), so that they hold on realisations not trained on.  Objective, stage 1:
+the design's total mass (mass_function: the static model's as a function of the gear ratio and
+p_min, the bank at its units' mass per litre), minus a tie-break of 1e-3 x the mean efficiency
+(the gains and the setting do not enter the mass; the tie-break picks the best controller
+among equal-mass designs); stage 2 (controller_only): the worst efficiency on the hardware as
+built.
 """
 from __future__ import annotations
 

@@ -27,11 +27,16 @@ VARIABLE_DISPLAY = {
     "ki": ("speed PI integral gain ki", "1/rad", 1.0),
     "horizon": ("delay-compensation prediction horizon h", "ms", 1e3),
     "pump_setting": ("pumps' DR pressure setting p_set", "bar", 1e-5),
+    "kx": ("swivel-loop gain kx", "-", 1.0),
+    "feedforward": ("gain on the torque feed-forward", "-", 1.0),
+    "gear_ratio": ("gear ratio i", "-", 1.0),
+    "p_min": ("minimum working pressure p_min (precharge p_min - 5 bar)", "bar", 1e-5),
 }
 CONSTRAINT_TEXT = {
     "accumulator.energy": "static rule: gas volume >= the volume the stored energy needs",
     "accumulator.oil_volume": "static rule: oil at the relief's full-open pressure <= the piston accumulator volume",
     "accumulator.piston_speed": "static rule: piston speed at the duty's peak flow <= 0.5 m/s",
+    "codesign.pump_setting": "pumps' DR setting >= p_min + the 5 bar DR band (docs/drive-chain.md s.2)",
     "dyn.ahc.efficiency": "compensation efficiency >= required",
     "dyn.motor.speed": "motor speed and speed demand <= catalogue max (KS over the run)",
     "dyn.ring_pressure.min": "ring pressure >= p_min - half the DR band (KS)",
@@ -50,15 +55,25 @@ SPEED_CASE_TEXT = {
                               "payout": "not checked paying out (always satisfied)"},
     "dyn.ring_pressure.max": {"hoist": "ring pressure <= p_max + half the DR band (KS)",
                               "payout": "ring pressure <= the relief's full-open pressure, the pay-out's brake (KS)"},
-    "dyn.accumulator.piston_stop": {"payout": "not checked paying out (always satisfied)"},
 }
 """The criteria of the full-speed load cases where they differ from the sea's (winchopt.dynamics.verify)."""
+
+
+def _rule_title(rid: str) -> str:
+    """'static rule: ' and the rule's title from the rule sets (catalogs/rules), or ''."""
+    from ..catalog import load_rule_set, rule_set_names
+
+    for name in rule_set_names():
+        title = load_rule_set(name).titles.get(rid)
+        if title:
+            return f"static rule: {title[0].lower()}{title[1:]}"
+    return ""
 
 
 def _describe(cid: str) -> str:
     base = cid.split("[", 1)[0]
     case = cid.split("[", 1)[1].rstrip("]") if "[" in cid else None
-    text = CONSTRAINT_TEXT.get(base, "")
+    text = CONSTRAINT_TEXT.get(base) or _rule_title(base)
     special = SPEED_CASE_TEXT.get(base)
     if case in ("hoist", "payout"):
         if isinstance(special, dict):
@@ -72,6 +87,7 @@ def _describe(cid: str) -> str:
 
 
 NOTE_CHARS = 150  # characters of a note per printed line across the sheet's five columns
+WHAT_CHARS = 80  # characters of a constraint's description per printed line in its column (bold rows are wider)
 
 
 def _note(ws, row: int, text: str, ncol: int, bold: bool = False) -> None:
@@ -104,6 +120,8 @@ def _constraint_rows(ws, row, title, constraints, backoff, ncol):
                 cell.font = Font(bold=True)
         ws.cell(row=row, column=3).number_format = "0.0000"
         ws.cell(row=row, column=4).number_format = "0.00E+00"
+        # as tall as the wrapped description (a rule's title can run over the column's 76 characters)
+        ws.row_dimensions[row].height = 15.0 * max(1, math.ceil(len(vals[1]) / WHAT_CHARS))
     binding = [c["id"] for c in constraints if c.get("binding")]
     row += 1
     _note(ws, row, "binding: " + (", ".join(binding) if binding else "none"), ncol, bold=True)
@@ -126,8 +144,8 @@ def co_design_sheet(ws, cd: dict[str, Any]) -> None:
     ws["A2"].font = Font(italic=True, color="555555")
     ncol = 5
     row = 4
-    _section(ws, row, "Variables (the leaf's catalogue choices, gear ratio, p_min and p_max are those of the static "
-                      "optimum the NLP starts from; the bank is rounded to whole units)", ncol)
+    _section(ws, row, "Variables (the leaf's catalogue choices and p_max are those of the static optimum the NLP "
+                      "starts from; the bank is rounded to whole units)", ncol)
     row += 1
     _header(ws, row, ["variable", "", "unit", "sequential", "co-design"])
     for k, v in cd.get("variables_co_design", cd.get("variables", {})).items():
