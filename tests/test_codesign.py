@@ -514,3 +514,56 @@ def test_co_design_sheet_names_each_case_by_its_own_criterion():
     # a static rule by its title in the rule set
     assert _describe("drive.motor.speed") == "static rule: motor speed at full line speed on layer 1, against the limit " \
                                              "of the operating point"
+
+
+def test_stage_1_is_solved_again_with_the_gear_ratio_and_p_min_held_when_it_fails(optimum, monkeypatch):
+    """A stage 1 over every variable that stops without a solution is solved again with the
+    gear ratio and p_min held at the leaf's (codesign.nlp.FALLBACK_HOLD), and the result says
+    so; stage 2 then runs on the hardware as built."""
+    import winchopt.codesign.nlp as nlp
+    from winchopt.codesign.run import _co_design_leaf, sequential_variables
+    from winchopt.dynamics.params import params_from_estimate
+    from winchopt.dynamics.tuning import choose_gains
+
+    v = sequential_variables(optimum, choose_gains(params_from_estimate(optimum)))
+    calls = []
+
+    def fake_codesign(est, **kw):
+        calls.append(kw)
+        ok = bool(kw.get("hold")) or bool(kw.get("controller_only"))
+        return nlp.CoDesign(ok, "Solve_Succeeded" if ok else "Maximum_Iterations_Exceeded", dict(v), dict(v), 1.0, 1.0, [],
+                            5 if ok else 60, 1.0, tuple(kw.get("hold", ())))
+
+    monkeypatch.setattr(nlp, "codesign", fake_codesign)
+    monkeypatch.setattr(nlp, "calibration_backoff", lambda *a, **k: {})
+    leaf = _co_design_leaf(optimum, settings=None, max_iter=60)
+    assert [c.get("hold", ()) for c in calls[:2]] == [(), nlp.FALLBACK_HOLD]
+    assert calls[2]["controller_only"] and len(calls) == 3
+    assert leaf.cd.ok and leaf.cd.held == ("gear_ratio", "p_min")
+    assert "Maximum_Iterations_Exceeded after 60 iterations" in leaf.cd.note and "p_min held" in leaf.cd.note
+    assert leaf.est_cd is optimum  # nothing moved: the same design
+
+
+def test_iterate_log_records_ipopt_iterates_and_picks_the_best_feasible():
+    """codesign.nlp.IterateLog through nlpsol's iteration_callback: one row an iterate (the start
+    included), each f the objective at its x and each g the constraint there, and the best
+    feasible iterate the feasible one of least f (min (x0-2)^2 + (x1-1)^2 s.t. x0 + x1 <= 2 from
+    the origin, stopped after three iterations)."""
+    import casadi as ca
+
+    from winchopt.codesign.nlp import IterateLog
+
+    log = IterateLog(2, 1)
+    x = ca.MX.sym("x", 2)
+    solver = ca.nlpsol("s", "ipopt", {"x": x, "f": (x[0] - 2) ** 2 + (x[1] - 1) ** 2, "g": x[0] + x[1] - 2},
+                       {"iteration_callback": log.callback(), "ipopt.print_level": 0, "print_time": False,
+                        "ipopt.sb": "yes", "ipopt.max_iter": 3})
+    solver(x0=[0.0, 0.0], ubg=0.0)
+    assert len(log.rows) == solver.stats()["iter_count"] + 1
+    for f, xk, gk, _ in log.rows:
+        assert f == pytest.approx((xk[0] - 2) ** 2 + (xk[1] - 1) ** 2, rel=1e-12)
+        assert gk[0] == pytest.approx(xk[0] + xk[1] - 2, abs=1e-12)
+    k, f, xb, gb, _ = log.best_feasible(1e-6)
+    assert gb.max() <= 1e-6 and f == min(r[0] for r in log.rows if r[2].max() <= 1e-6)
+    assert f < log.rows[0][0]  # better than the start (f = 5 at the origin)
+    assert log.best_feasible(-10.0) is None  # no iterate is that far inside

@@ -55,6 +55,9 @@ BANK = ("gas_volume", "piston_volume")
 HARDWARE = BANK + ("gear_ratio", "p_min")
 """The variables fixed in the second stage: the hardware as built (the bank rounded to whole
 units, the gearbox, the ring's pressure band)."""
+FALLBACK_HOLD = ("gear_ratio", "p_min")
+"""Held at the leaf's values when stage 1 over every variable does not converge (codesign.run):
+the NLP of the previous version, which converged at 10 t and 50 t."""
 SECOND_STAGE = ("kx", "feedforward")
 """The controller's variables only the second stage moves (the first holds them at its start):
 the swivel-loop and feed-forward gains hardly move the constraints the mass depends on, and
@@ -125,12 +128,14 @@ class CoDesign:
     constraints: list[dict[str, Any]]  # id, value, limit-normalised, multiplier, binding
     iterations: int
     wall: float
+    held: tuple[str, ...] = ()  # variables held at their start (besides the stage's own)
+    note: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         return {"ok": self.ok, "status": self.status, "variables": self.variables, "sequential": self.sequential,
                 "objective": self.objective, "objective_sequential": self.objective_sequential,
                 "gain": self.objective_sequential - self.objective, "constraints": self.constraints,
-                "iterations": self.iterations, "wall": round(self.wall, 1),
+                "iterations": self.iterations, "wall": round(self.wall, 1), "held": list(self.held), "note": self.note,
                 "method": "single shooting per realisation, CVODES forward sensitivities, KS-aggregated path constraints, IPOPT (L-BFGS Hessian)"}
 
 
@@ -302,7 +307,8 @@ def dynamic_function(est, *, seeds=SEEDS, length=LENGTH, settings=None, gains=No
 def codesign(est, *, settings=None, gains=None, seeds=SEEDS, length=LENGTH, max_iter: int = 25,
              objective_value: float | None = None, ipopt_options: dict | None = None,
              backoff: dict[str, float] | None = None, controller_only: bool = False,
-             start: dict[str, float] | None = None, speed_cases=SPEED_CASES, evaluate_only: bool = False) -> CoDesign:
+             start: dict[str, float] | None = None, speed_cases=SPEED_CASES, evaluate_only: bool = False,
+             hold: tuple[str, ...] = ()) -> CoDesign:
     """Solve the co-design NLP from the sequential design ``est`` (module docstring); the
     comparison on the verification set and the held-out realisations is codesign.run's.
     ``backoff``: constraint name (dyn.ahc.efficiency, dyn.motor.speed, dyn.ring_pressure.min ...)
@@ -313,7 +319,8 @@ def codesign(est, *, settings=None, gains=None, seeds=SEEDS, length=LENGTH, max_
     variables; default the sequential design).  ``speed_cases``: the full-speed load cases
     trained on beside the sea realisations ``seeds`` (their limits, and the line speed they
     must reach, in the efficiency's slot).  ``evaluate_only``: the constraints at the start, no
-    solve (ok: every constraint but the epigraph holds)."""
+    solve (ok: every constraint but the epigraph holds).  ``hold``: VARIABLES held at their start
+    in the first stage besides SECOND_STAGE's."""
     t0 = time.perf_counter()
     seeds = tuple(seeds) + tuple(speed_cases)
     # compiled when the NLP will evaluate them many times, not for a single evaluation
@@ -322,7 +329,7 @@ def codesign(est, *, settings=None, gains=None, seeds=SEEDS, length=LENGTH, max_
     names = [n.replace(f"[{seeds[0]}]", f"[{k}]") for k in seeds for n in names1]
     with realisations:
         res = _solve(est, realisations.function(), names, ref, p, seeds, max_iter, objective_value, ipopt_options,
-                     backoff, controller_only, start, evaluate_only)
+                     backoff, controller_only, start, evaluate_only, tuple(hold))
     res.wall = time.perf_counter() - t0
     return res
 
@@ -348,7 +355,7 @@ def _realisations(est, seeds, *, length, settings, gains, compiled: bool):
 
 
 def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_options, backoff, controller_only,
-           start, evaluate_only=False) -> CoDesign:
+           start, evaluate_only=False, hold=()) -> CoDesign:
     """The NLP of ``codesign`` on the realisations' dynamic function ``fun``."""
     import casadi as ca
 
@@ -391,8 +398,10 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
     if controller_only:  # the hardware as built
         for k in HARDWARE:
             lbx[VARIABLES.index(k)] = ubx[VARIABLES.index(k)] = 1.0
+    log = IterateLog(len(VARIABLES) + 1, int(g.numel()))
     solver = ca.nlpsol("codesign", "ipopt", {"x": ca.vertcat(U, eta), "f": J, "g": g},
-                       {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": max_iter,
+                       {"iteration_callback": log.callback(),
+                        "ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": max_iter,
                         "ipopt.hessian_approximation": "limited-memory", "ipopt.tol": 1e-5, "ipopt.constr_viol_tol": 1e-6,
                         # three iterations in a row within 1e-3 of optimality (the objective is the
                         # mass over the sizing's, so 1e-3 is about 10 kg against the 85 kg of the
@@ -401,11 +410,15 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
                         # solve: the L-BFGS steps past that point buy grams and can step the
                         # pistons onto their stops
                         "ipopt.acceptable_tol": 1e-3, "ipopt.acceptable_iter": 3, "ipopt.acceptable_constr_viol_tol": 1e-3,
-                        "ipopt.mu_strategy": "adaptive", **(ipopt_options or {})})
+                        # the start is feasible (feasible_start) and near the optimum: a barrier
+                        # of 1e-3 from the first iteration, decreased monotonically, keeps the
+                        # iterates near it (the adaptive rule began at 1, pushed the 50 t bank to
+                        # 2.6 x and never came back to a feasible point in 60 iterations)
+                        "ipopt.mu_strategy": "monotone", "ipopt.mu_init": 1e-3, **(ipopt_options or {})})
     u0 = [1.0] * len(VARIABLES) if start is None else \
         [1.0 if k in HARDWARE and controller_only else scaled(k, start[k], ref, band) for k in VARIABLES]
-    if not controller_only:  # the second stage's own variables held at the start
-        for k in SECOND_STAGE:
+    if not controller_only:  # the second stage's own variables (and ``hold``) held at the start
+        for k in SECOND_STAGE + hold:
             lbx[VARIABLES.index(k)] = ubx[VARIABLES.index(k)] = u0[VARIABLES.index(k)]
         e_min = np.array([LINE_SPEED_REACHED if c in SPEED_CASES else need + b.get("dyn.ahc.efficiency", 0.0) for c in seeds])
         u0 = feasible_start(fun, u0, VARIABLES.index("pump_setting"), hi_set, PHASE1_STEP / band,
@@ -421,9 +434,19 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
                         mass0, mass0, rows, 0, time.perf_counter() - t0)
     sol = solver(x0=u0 + [e0], lbx=lbx, ubx=ubx, ubg=0.0)
     st = solver.stats()
-    x = np.array(sol["x"]).ravel()[: len(VARIABLES)]
-    gv = np.array(sol["g"]).ravel()
-    lam = np.array(sol["lam_g"]).ravel()
+    status = str(st["return_status"])
+    ok = bool(st["success"]) or status in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+    x, gv, lam = (np.array(sol[k]).ravel() for k in ("x", "g", "lam_g"))
+    x = x[: len(VARIABLES)]
+    if not ok:  # the best feasible iterate, when IPOPT passed one better than its start
+        best = log.best_feasible(FEASIBLE_TOL)
+        if best is not None and best[1] < log.rows[0][1] - 1e-12:
+            k, _, xb, _, lam = best
+            # its constraints evaluated again at its point (not taken from the callback's copy)
+            g_at = np.array(ca.Function("g", [U, eta], [g])(xb[: len(VARIABLES)], xb[-1])).ravel()
+            if g_at.max() <= FEASIBLE_TOL:
+                x, gv, ok = xb[: len(VARIABLES)], g_at, True
+                status = f"Best_Feasible_Iterate (iteration {k} of {int(st['iter_count'])}; IPOPT {status})"
     # binding: active within the solve's acceptable tolerance, with a multiplier above the
     # interior point's residual ones (~1e-5 on the inactive constraints)
     rows = [{"id": n, "value": float(v), "multiplier": float(m), "binding": bool(v > -1e-3 and m > 1e-4)}
@@ -431,10 +454,74 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
     variables = {k: float(unscaled(k, x[i], ref, band)) for i, k in enumerate(VARIABLES)}
     obj = float(mass_of(variables["gas_volume"], variables["piston_volume"], variables["pump_setting"] - variables["p_min"],
                         variables["gear_ratio"], variables["p_min"]))
-    res = CoDesign(bool(st["success"]) or st["return_status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level"),
-                   str(st["return_status"]), variables, dict(ref), float(obj), mass0, rows, int(st["iter_count"]),
-                   time.perf_counter() - t0)
+    res = CoDesign(ok, status, variables, dict(ref), float(obj), mass0, rows, int(st["iter_count"]),
+                   time.perf_counter() - t0, () if controller_only else hold)
     return res
+
+
+FEASIBLE_TOL = 1e-6
+"""Largest normalised constraint value of an iterate that counts as feasible (IPOPT's
+constr_viol_tol here)."""
+
+
+class IterateLog:
+    """IPOPT's iterates (x, f, g, lam_g) through nlpsol's iteration_callback, a CasADi Callback
+    built on first use: when IPOPT stops without a solution (its L-BFGS steps can leave a
+    feasible set it had nearly converged in, along directions the objective hardly sees), the
+    best feasible iterate it passed is a design that keeps every constraint and improves on the
+    start, and it is kept, said so in the status."""
+
+    def __init__(self, nx: int, ng: int):
+        self.nx, self.ng, self.rows = nx, ng, []
+        self._cb = None
+
+    def best_feasible(self, tol: float):
+        """(iteration, f, x, g, lam_g) of the feasible iterate of least f, or None."""
+        ok = [(k, *r) for k, r in enumerate(self.rows) if r[2].size == 0 or r[2].max() <= tol]
+        return min(ok, key=lambda r: r[1]) if ok else None
+
+    def callback(self):
+        import casadi as ca
+
+        log = self
+
+        class _Log(ca.Callback):
+            def __init__(self):
+                ca.Callback.__init__(self)
+                self.construct("codesign_iterates", {})
+
+            def get_n_in(self):
+                return ca.nlpsol_n_out()
+
+            def get_n_out(self):
+                return 1
+
+            def get_name_in(self, i):
+                return ca.nlpsol_out(i)
+
+            def get_name_out(self, i):
+                return "ret"
+
+            def get_sparsity_in(self, i):
+                name = ca.nlpsol_out(i)
+                if name == "f":
+                    return ca.Sparsity.scalar()
+                if name in ("x", "lam_x"):
+                    return ca.Sparsity.dense(log.nx)
+                if name in ("g", "lam_g"):
+                    return ca.Sparsity.dense(log.ng)
+                return ca.Sparsity(0, 0)
+
+            def eval(self, arg):
+                names = [ca.nlpsol_out(i) for i in range(ca.nlpsol_n_out())]
+                a = dict(zip(names, arg))
+                log.rows.append((float(a["f"]), np.array(a["x"]).ravel().copy(), np.array(a["g"]).ravel().copy(),
+                                 np.array(a["lam_g"]).ravel().copy()))
+                return [0]
+
+        if self._cb is None:
+            self._cb = _Log()  # kept: CasADi holds callbacks by reference
+        return self._cb
 
 
 def mass_function(est, ref: dict[str, float], figures, mass0: float):

@@ -128,11 +128,18 @@ def _co_design_leaf(est, *, settings, max_iter, start=None) -> _Leaf:
     from ..dynamics.params import params_from_estimate
     from ..dynamics.tuning import choose_gains
     from ..errors import NumericalFailure
-    from .nlp import calibration_backoff, codesign
+    from .nlp import FALLBACK_HOLD, calibration_backoff, codesign
 
     g_start = choose_gains(params_from_estimate(est, settings))
     backoff = calibration_backoff(est, settings=settings, gains=g_start, start=start)
     cd = codesign(est, settings=settings, gains=g_start, max_iter=max_iter, backoff=backoff, start=start)
+    if not cd.ok:  # again with the gear ratio and p_min held at the leaf's (the NLP of the previous version)
+        first = cd
+        cd = codesign(est, settings=settings, gains=g_start, max_iter=max_iter, backoff=backoff, start=start,
+                      hold=FALLBACK_HOLD)
+        cd.note = (f"stage 1 over every variable stopped without a solution (IPOPT {first.status} after "
+                   f"{first.iterations} iterations, {first.wall:.0f} s); solved again with the gear ratio and p_min "
+                   "held at the leaf's")
     if not cd.ok:
         raise NumericalFailure(f"--co-design: the NLP stopped without a solution (IPOPT {cd.status} after {cd.iterations} iterations)")
     est_cd = rounded_bank(with_hardware(est, cd.variables), cd.variables["gas_volume"], cd.variables["piston_volume"])
@@ -346,6 +353,8 @@ def co_design_text(cd: dict[str, Any]) -> str:
 
     lines = [f"co-design (issue 17): {cd['status']}, {cd['iterations']} iterations, {cd['wall']:.1f} s; "
              f"{cd['method']}"]
+    if cd.get("note"):
+        lines.append(f"note: {cd['note']}")
     final = cd.get("variables_co_design", cd["variables"])
     seq_v = cd.get("variables_sequential", cd["sequential"])
     rows = [[k, f"{seq_v[k]:.5g}", f"{cd['sequential'][k]:.5g}", f"{cd['variables'][k]:.5g}", f"{final[k]:.5g}"]

@@ -138,7 +138,8 @@ def _constraint_rows(ws, row, title, constraints, backoff, ncol):
 def co_design_sheet(ws, cd: dict[str, Any]) -> None:
     """Fill ``ws`` from a co_design block (winchopt.codesign.run.co_design_sizing's dict)."""
     _title(ws, "Co-design through the dynamics",
-           f"IPOPT {cd.get('status', '')} after {cd.get('iterations', '')} iterations; {cd.get('method', '')}")
+           f"IPOPT {cd.get('status', '')} after {cd.get('iterations', '')} iterations; {cd.get('method', '')}"
+           + (f". Note: {cd['note']}" if cd.get("note") else ""))
     _widths(ws, {"A": 34, "B": 76, "C": 14, "D": 14, "E": 12})
     _note(ws, 2, ws["A2"].value, ncol=5)
     ws["A2"].font = Font(italic=True, color="555555")
