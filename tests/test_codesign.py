@@ -567,3 +567,38 @@ def test_iterate_log_records_ipopt_iterates_and_picks_the_best_feasible():
     assert gb.max() <= 1e-6 and f == min(r[0] for r in log.rows if r[2].max() <= 1e-6)
     assert f < log.rows[0][0]  # better than the start (f = 5 at the origin)
     assert log.best_feasible(-10.0) is None  # no iterate is that far inside
+
+
+def test_the_co_designed_design_is_checked_at_the_designers_margins(optimum):
+    """The file's requirements carry the margins --repair raised (the sequential design's); the
+    co-designed design meets its static rules at the designer's margins the NLP started from
+    (co_design.start.margins), and report/simulate check it there: the static optimum, as the
+    co-designed design, passes at its own margins and fails accumulator.energy at the repaired
+    accumulator margin of 0.70.  A malformed margin is refused in one line."""
+    from dataclasses import replace
+
+    from winchopt.codesign.nlp import CoDesign
+    from winchopt.codesign.run import co_design_block
+    from winchopt.codesign.stored import requirements_of, stored_co_design
+    from winchopt.dynamics.params import params_from_estimate
+    from winchopt.dynamics.tuning import choose_gains
+    from winchopt.estimate import estimate
+    from winchopt.requirements import InputError
+
+    req_rep = replace(optimum.requirements, accumulator_margin=0.70)
+    d = optimum.design
+    seq = estimate(req_rep, d.replace(bottle_count=d.bottle_count + 2))
+    g = choose_gains(params_from_estimate(optimum))
+    v = {"gas_volume": float(optimum.figures["gas_volume"]), "kp": g.kp, "ki": g.ki, "horizon": 0.05,
+         "pump_setting": float(optimum.figures["pump_setting"])}
+    cd = CoDesign(True, "Solve_Succeeded", v, dict(v), 1.0, 1.0, [], 5, 1.0)
+    data = seq.to_dict()
+    data["co_design"] = co_design_block(seq, cd, g, optimum, g, start=optimum)
+    stored, note = stored_co_design(data, "cd.json")
+    assert note is None and stored.margins["accumulator_margin"] == pytest.approx(optimum.requirements.accumulator_margin)
+    assert estimate(requirements_of(stored, req_rep), stored.design).passed
+    failed = [c.id for c in estimate(req_rep, stored.design).checks if not c.passed]
+    assert "accumulator.energy" in failed
+    data["co_design"]["start"]["margins"]["speed_margin"] = "high"
+    with pytest.raises(InputError, match="start.margins.speed_margin"):
+        stored_co_design(data, "cd.json")

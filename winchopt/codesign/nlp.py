@@ -384,7 +384,12 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
     b_ks = ca.DM([b.get(n.split("[", 1)[0], 0.0) if n.split("[", 1)[1][:-1] not in SPEED_CASES else 0.0 for n in names])
     eff_sea = ca.vertcat(*[eff[k] for k in sea])
     dr_band = load_rule_set("practice").value("dr_pressure_band")
-    g = ca.vertcat(rules_fn(v0, vp, p_set - p1, ratio, p1), (p1 + dr_band - p_set) / band,
+    g_rules = rules_fn(v0, vp, p_set - p1, ratio, p1)
+    if controller_only:  # on the hardware as built only the rules the pump setting moves are constraints
+        moved = rules_fn.sparsity_jac(STATIC_SYMBOLS.index("dr_band"), 0)
+        keep = sorted(set(moved.row()))
+        g_rules, rule_ids = g_rules[keep], [rule_ids[r] for r in keep]
+    g = ca.vertcat(g_rules, (p1 + dr_band - p_set) / band,
                    need + b.get("dyn.ahc.efficiency", 0.0) - eff_sea,
                    *[LINE_SPEED_REACHED - eff[k] for k in fast], ks + b_ks, *[relief[k] for k in sea],
                    eta - eff_sea if controller_only else eta - ca.sum1(eff_sea) / eff_sea.numel())

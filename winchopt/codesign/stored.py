@@ -21,6 +21,7 @@ class StoredCoDesign:
     gains: Any  # winchopt.dynamics.model.Gains: its controller
     pump_setting: float | None  # its pumps' DR setting [Pa gauge]; None: the design's (model figure pump_setting)
     block: dict[str, Any]  # the file's co_design block as written
+    margins: dict[str, float] | None = None  # the designer's margins the co-design's static rules hold at (start.margins)
 
 
 GAIN_FIELDS = ("kp", "ki", "kx", "tt")
@@ -78,7 +79,33 @@ def stored_co_design(data, path, what: str = "--design") -> tuple[StoredCoDesign
                 or not 0.0 < p_set <= float(design.p_max or 1e9):
             raise InputError(f"{where}.pump_setting_co_design: {p_set!r:.40} is not a pressure in 0..p_max [Pa]")
         p_set = float(p_set)
-    return StoredCoDesign(design, gains, p_set, block), None
+    margins = None
+    start = block.get("start")
+    if isinstance(start, dict) and start.get("margins") is not None:
+        from .run import REPAIR_MARGINS
+
+        m = start["margins"]
+        if not isinstance(m, dict) or set(m) != set(REPAIR_MARGINS):
+            raise InputError(f"{where}.start.margins: not an object of {', '.join(REPAIR_MARGINS)}")
+        margins = {}
+        for k in REPAIR_MARGINS:
+            v = m[k]
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not 0.0 <= v <= 5.0:
+                raise InputError(f"{where}.start.margins.{k}: {v!r:.40} is not a margin in 0..5")
+            margins[k] = float(v)
+    return StoredCoDesign(design, gains, p_set, block, margins), None
+
+
+def requirements_of(stored: StoredCoDesign | None, req):
+    """The requirements the co-designed design is checked against: the file's (the sequential
+    design's, with the margins --repair raised) at the designer's margins the co-design's static
+    rules hold at (its NLP starts from the static optimum at those margins; docs/co-design.md
+    'Which leaf, which margins'), or ``req`` itself without a stored co-design or margins."""
+    if stored is None or not stored.margins:
+        return req
+    from dataclasses import replace
+
+    return replace(req, **stored.margins)
 
 
 def settings_of(stored: StoredCoDesign | None, settings):

@@ -47,7 +47,7 @@ def write_handout(data, source, output, *, force: bool = False, simulate: bool =
     co-designed file (``size --co-design``) gives the co-designed design's handout: its bank, its
     stored controller in the Simulation sheet's run, its verification (the comparison's load
     cases) and the Co-design sheet.  A failed verification gets no handout (FailedVerification)."""
-    from ..codesign.stored import co_design_verification, settings_of, stored_co_design
+    from ..codesign.stored import co_design_verification, requirements_of, settings_of, stored_co_design
     from ..dynamics.params import ModelSettings
     from ..estimate import estimate
     from ..report.excel import write_workbook
@@ -76,6 +76,7 @@ def write_handout(data, source, output, *, force: bool = False, simulate: bool =
         if stored.design != design:
             sizing = None  # the sizing's objective and binding rules are the sequential leaf's, not this bank's
         design, gains, co_design = stored.design, stored.gains, stored.block
+        req = requirements_of(stored, req)  # the designer's margins, which the co-design's static rules hold
     result = estimate(req, design)
     simulation = None
     if verification is not None and simulate:

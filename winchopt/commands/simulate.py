@@ -103,7 +103,7 @@ def _estimate(args):
         base_req, design = load_design_file(args.design, data=data)
         req = requirements_from_args(args, base_req)
         if not args.sequential:
-            from ..codesign.stored import stored_co_design
+            from ..codesign.stored import requirements_of, stored_co_design
 
             stored, note = stored_co_design(data, args.design)
             if note:
@@ -111,7 +111,7 @@ def _estimate(args):
 
                 print(f"winchopt simulate: note: {note}", file=sys.stderr)
             if stored is not None:
-                return estimate(req, stored.design), stored
+                return estimate(requirements_of(stored, req), stored.design), stored
         return estimate(req, design), None
     if args.sequential:
         raise InputError("--sequential: needs --design FILE (a co-designed design file)")
