@@ -37,7 +37,7 @@ def open_loop_bound(est, variables: dict[str, float], gains, *, seed: int = 11, 
 
     from ..dynamics.simulate import jit_workdir
     from ..dynamics.verify import CASE_START
-    from .nlp import VARIABLES, dynamic_function, scaled
+    from .nlp import FEASIBLE_TOL, VARIABLES, IterateLog, dynamic_function, scaled
 
     req = est.requirements
     t_end = CASE_START + length + 2.0 * req.tp
@@ -49,9 +49,10 @@ def open_loop_bound(est, variables: dict[str, float], gains, *, seed: int = 11, 
     need = req.ahc_efficiency
     g = ca.vertcat(need - eff, ks, relief)
     v_max = req.max_line_speed
+    log = IterateLog(knots, int(g.numel()))
     with jit_workdir():  # the compiled integrator's adjoint, for the gradients, is compiled here
         solver = ca.nlpsol("openloop", "ipopt", {"x": U, "f": -eff[0], "g": g},
-                           {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": max_iter,
+                           {"iteration_callback": log.callback(), "ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": max_iter,
                             "ipopt.hessian_approximation": "limited-memory", "ipopt.tol": 1e-6,
                             "ipopt.acceptable_tol": 1e-4, "ipopt.acceptable_iter": 3})
     closed_out = fun(np.concatenate([u_design, np.zeros(knots)]))
@@ -66,16 +67,28 @@ def open_loop_bound(est, variables: dict[str, float], gains, *, seed: int = 11, 
         sol = solver(x0=x0, lbx=-v_max / COMMAND_SCALE, ubx=v_max / COMMAND_SCALE, ubg=0.0)
     st = solver.stats()
     x = COMMAND_SCALE * np.array(sol["x"]).ravel()
+    lam_g = np.array(sol["lam_g"]).ravel()
+    source = "IPOPT"
+    # L-BFGS on the knots oscillates: the best feasible iterate it passed (its run evaluated
+    # again here) is as attainable as its last one
+    it = log.best_feasible(FEASIBLE_TOL)
+    if it is not None and it[1] < float(sol["f"]) - 1e-12:
+        x, lam_g, source = COMMAND_SCALE * it[2], it[4], f"IPOPT iteration {it[0]}"
     out = fun(np.concatenate([u_design, x]))
     best = float(out[0])
-    source = "IPOPT"
+    if source != "IPOPT" and not (np.all(np.array(out[1]).ravel() <= FEASIBLE_TOL)
+                                  and np.all(np.array(out[2]).ravel() <= FEASIBLE_TOL) and best >= need):
+        x = COMMAND_SCALE * np.array(sol["x"]).ravel()
+        lam_g, source = np.array(sol["lam_g"]).ravel(), "IPOPT"
+        out = fun(np.concatenate([u_design, x]))
+        best = float(out[0])
     # both commands are attainable: an unconverged IPOPT can end below its start, so the bound
     # is the better of the two
     if float(start_out[0]) > best and np.all(np.array(start_out[1]).ravel() <= 0.0) and float(start_out[0]) >= need:
         x, out, best, source = COMMAND_SCALE * x0, start_out, float(start_out[0]), "known-sea start"
     gnames = [f"dyn.ahc.efficiency[{seed}]"] + names + [f"dyn.relief.energy[{seed}]"]
     gv = np.concatenate([[need - best], np.array(out[1]).ravel(), np.array(out[2]).ravel()])  # at the command kept
-    lam = np.array(sol["lam_g"]).ravel() if source == "IPOPT" else np.zeros(len(gv))
+    lam = lam_g if source.startswith("IPOPT") else np.zeros(len(gv))
     rows = [{"id": n, "value": float(v), "multiplier": float(m)} for n, v, m in zip(gnames, gv, lam)]
     standard = _standard_model_check(est, variables, gains, seed, length, t_end, x, settings)
     return {"seed": seed, "length": length, "knots": knots, "knot_step": KNOT_STEP, "status": str(st["return_status"]),
