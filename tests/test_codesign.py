@@ -566,7 +566,12 @@ def test_iterate_log_records_ipopt_iterates_and_picks_the_best_feasible():
     k, f, xb, gb, _ = log.best_feasible(1e-6)
     assert gb.max() <= 1e-6 and f == min(r[0] for r in log.rows if r[2].max() <= 1e-6)
     assert f < log.rows[0][0]  # better than the start (f = 5 at the origin)
-    assert log.best_feasible(-10.0) is None  # no iterate is that far inside
+    assert log.improvement(1e-6)[:2] == (k, f)
+    assert log.best_feasible(-10.0) is None and log.improvement(-10.0) is None  # no iterate is that far inside
+    # an iterate log whose only feasible iterate is the start has no improvement
+    start_only = IterateLog(2, 1)
+    start_only.rows = [log.rows[0], (log.rows[0][0] - 1.0, log.rows[0][1], np.array([1.0]), log.rows[0][3])]
+    assert start_only.best_feasible(1e-6)[0] == 0 and start_only.improvement(1e-6) is None
 
 
 def test_the_co_designed_design_is_checked_at_the_designers_margins(optimum):

@@ -444,8 +444,8 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
     x, gv, lam = (np.array(sol[k]).ravel() for k in ("x", "g", "lam_g"))
     x = x[: len(VARIABLES)]
     if not ok:  # the best feasible iterate, when IPOPT passed one better than its start
-        best = log.best_feasible(FEASIBLE_TOL)
-        if best is not None and best[1] < log.rows[0][1] - 1e-12:
+        best = log.improvement(FEASIBLE_TOL)
+        if best is not None:
             k, _, xb, _, lam = best
             # its constraints evaluated again at its point (not taken from the callback's copy)
             g_at = np.array(ca.Function("g", [U, eta], [g])(xb[: len(VARIABLES)], xb[-1])).ravel()
@@ -484,6 +484,11 @@ class IterateLog:
         """(iteration, f, x, g, lam_g) of the feasible iterate of least f, or None."""
         ok = [(k, *r) for k, r in enumerate(self.rows) if r[2].size == 0 or r[2].max() <= tol]
         return min(ok, key=lambda r: r[1]) if ok else None
+
+    def improvement(self, tol: float):
+        """best_feasible when its f is below the start's (iteration 0), else None."""
+        best = self.best_feasible(tol)
+        return best if best is not None and self.rows and best[1] < self.rows[0][0] - 1e-12 else None
 
     def callback(self):
         import casadi as ca
