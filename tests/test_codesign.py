@@ -542,6 +542,14 @@ def test_stage_1_is_solved_again_with_the_gear_ratio_and_p_min_held_when_it_fail
     assert leaf.cd.ok and leaf.cd.held == ("gear_ratio", "p_min")
     assert "Maximum_Iterations_Exceeded after 60 iterations" in leaf.cd.note and "p_min held" in leaf.cd.note
     assert leaf.est_cd is optimum  # nothing moved: the same design
+    # a kept best feasible iterate is a design, but its mass bounds nothing: not converged (and
+    # a further leaf co-designed so leaves the leaf ordering uncertified, codesign.run)
+    from winchopt.codesign.run import converged
+
+    assert converged(leaf.cd)
+    kept = nlp.CoDesign(True, "Best_Feasible_Iterate (iteration 9 of 60; IPOPT Maximum_Iterations_Exceeded)", dict(v),
+                        dict(v), 1.0, 1.0, [], 60, 1.0)
+    assert not converged(kept)
 
 
 def test_iterate_log_records_ipopt_iterates_and_picks_the_best_feasible():

@@ -87,6 +87,11 @@ def rounded_bank(est, gas_volume: float, piston_volume: float | None = None):
     return out
 
 
+def converged(cd) -> bool:
+    """Whether a co-design stage's IPOPT solve converged (not a kept best feasible iterate)."""
+    return cd.ok and not str(cd.status).startswith("Best_Feasible_Iterate")
+
+
 def with_hardware(est, variables: dict[str, float]):
     """The design ``est`` with the co-design's gear ratio and p_min (``variables``, SI), and its
     estimate (``est`` itself when neither changed); the bank is rounded_bank's."""
@@ -228,6 +233,8 @@ def co_design_sizing(result, *, settings=None, max_iter: int = 60, open_loop: bo
         try:
             k = _co_design_other_leaf(leaf, nxt["design"], pins, settings=settings, max_iter=max_iter)
             tried.append({"leaf": leaf_of(nxt["design"]), "static": nxt["objective"], "co_design": k.mass})
+            if not converged(k.cd):  # its mass is an upper estimate of the leaf's co-design, no bound
+                tried[-1]["failed"] = f"stage 1 did not converge ({k.cd.status})"
         except Exception as exc:  # noqa: BLE001 - recorded, and the ordering left uncertified below
             tried.append({"leaf": leaf_of(nxt["design"]), "static": nxt["objective"], "co_design": None,
                           "failed": f"{type(exc).__name__}: {exc}"})
@@ -235,7 +242,7 @@ def co_design_sizing(result, *, settings=None, max_iter: int = 60, open_loop: bo
         if k is not None and k.mass < best.mass:
             best = k
         order = leaf_ordering(leaf.requirements, [t["leaf"] for t in tried], best.mass, pins)
-    if any(t.get("failed") for t in tried):  # a leaf whose co-design failed is not beaten: no certificate
+    if any(t.get("failed") for t in tried):  # a leaf whose co-design failed or did not converge is not beaten: no certificate
         order["kept"] = False
     order["co_designed"] = [{"leaf": f"{t['leaf'][0][0]}, {t['leaf'][0][1]} layers, {t['leaf'][0][3]} x {t['leaf'][0][2]}, "
                                      f"{t['leaf'][1][1]} x {t['leaf'][1][0]} pumps", "static": t["static"],
