@@ -38,15 +38,20 @@ def dynamics(optimum):
     return fun, VARIABLES, u0, jac
 
 
+def _central(fun, u0, i, h, out, row):
+    """Central difference of output ``out`` (0 efficiency, 1 KS), entry ``row``, in scaled
+    variable ``i`` with step ``h``."""
+    up, um = u0.copy(), u0.copy()
+    up[i] += h
+    um[i] -= h
+    return (float(fun(up)[out][row]) - float(fun(um)[out][row])) / (2 * h)
+
+
 @pytest.mark.parametrize("name", ["gas_volume", "ki", "horizon", "kx", "feedforward", "gear_ratio"])
 def test_efficiency_gradient_matches_central_differences(dynamics, name):
     fun, variables, u0, jac = dynamics
     i = variables.index(name)
-    h = 1e-3
-    up, um = u0.copy(), u0.copy()
-    up[i] += h
-    um[i] -= h
-    fd = (float(fun(up)[0]) - float(fun(um)[0])) / (2 * h)
+    fd = _central(fun, u0, i, 1e-3, 0, 0)
     exact = float(jac[0][0, i])
     assert exact != 0.0
     assert abs(fd - exact) <= 1e-4 * abs(exact)
@@ -59,11 +64,7 @@ def test_speed_constraint_gradient_matches_central_differences(dynamics):
         # half the efficiency's step: the KS aggregate (rho 200) curves more, and on the 10 t
         # optimum the speed hardly depends on the gas (-7.3e-6): at 1e-3 the step's truncation
         # error alone is 4e-4 of it, at 5e-4 1e-5
-        h = 5e-4
-        up, um = u0.copy(), u0.copy()
-        up[i] += h
-        um[i] -= h
-        fd = (float(fun(up)[1][0]) - float(fun(um)[1][0])) / (2 * h)
+        fd = _central(fun, u0, i, 5e-4, 1, 0)
         exact = float(jac[1][0, i])
         assert abs(fd - exact) <= 1e-4 * abs(exact), (name, fd, exact)
 
@@ -73,12 +74,8 @@ def test_p_min_gradient_matches_central_differences(dynamics):
     (p_min less 5 bar), the gas the bank starts with: dyn.ring_pressure.min's gradient."""
     fun, variables, u0, jac = dynamics
     i = variables.index("p_min")
-    h = 1e-3
-    up, um = u0.copy(), u0.copy()
-    up[i] += h
-    um[i] -= h
     ring_min = 1  # dyn.ring_pressure.min[11]
-    fd = (float(fun(up)[1][ring_min]) - float(fun(um)[1][ring_min])) / (2 * h)
+    fd = _central(fun, u0, i, 1e-3, 1, ring_min)
     exact = float(jac[1][ring_min, i])
     assert exact > 0.0  # a higher p_min is a tighter lower limit
     assert abs(fd - exact) <= 1e-4 * abs(exact), (fd, exact)

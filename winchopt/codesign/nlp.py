@@ -199,9 +199,7 @@ def dynamic_function(est, *, seeds=SEEDS, length=LENGTH, settings=None, gains=No
     # the static model's precharge (p_min less the practice offset), the motors' speed limit and
     # the gearbox's reflected inertia, read from the design's own figures (static_rules)
     _, _, figures = static_rules(est)
-    fig = dict(zip(STATIC_FIGURES, ca.vertsplit(figures(val["gas_volume"], val["piston_volume"],
-                                                        val["pump_setting"] - val["p_min"], val["gear_ratio"],
-                                                        val["p_min"]))))
+    fig = dict(zip(STATIC_FIGURES, ca.vertsplit(figures(*static_args(val)))))
     symbolic = {"gas_volume": val["gas_volume"], "piston_volume": val["piston_volume"], "pump_setpoint": val["pump_setting"],
                 "gear_ratio": val["gear_ratio"], "p_min": val["p_min"], "precharge": fig["precharge"],
                 "motor_n_max": fig["motor_n_max"],
@@ -371,10 +369,10 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
     out = fun(U)
     eff, ks, relief = out[0], out[1], out[2]
     v = {k: unscaled(k, U[i], ref, band) for i, k in enumerate(VARIABLES)}
-    v0, vp, p_set, p1, ratio = v["gas_volume"], v["piston_volume"], v["pump_setting"], v["p_min"], v["gear_ratio"]
+    p_set, p1 = v["pump_setting"], v["p_min"]
     rules_fn, rule_ids, figures = static_rules(est)
     mass_of = mass_function(est, ref, figures, mass0)
-    mass = mass_of(v0, vp, p_set - p1, ratio, p1)
+    mass = mass_of(*static_args(v))
     J = -eta if controller_only else mass / mass0 - EFFICIENCY_TIE * eta
     need = req.ahc_efficiency
     b = backoff or {}
@@ -384,7 +382,7 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
     b_ks = ca.DM([b.get(n.split("[", 1)[0], 0.0) if n.split("[", 1)[1][:-1] not in SPEED_CASES else 0.0 for n in names])
     eff_sea = ca.vertcat(*[eff[k] for k in sea])
     dr_band = load_rule_set("practice").value("dr_pressure_band")
-    g_rules = rules_fn(v0, vp, p_set - p1, ratio, p1)
+    g_rules = rules_fn(*static_args(v))
     if controller_only:  # on the hardware as built only the rules the pump setting moves are constraints
         moved = rules_fn.sparsity_jac(STATIC_SYMBOLS.index("dr_band"), 0)
         keep = sorted(set(moved.row()))
@@ -457,8 +455,7 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
     rows = [{"id": n, "value": float(v), "multiplier": float(m), "binding": bool(v > -1e-3 and m > 1e-4)}
             for n, v, m in zip(gnames, gv, lam)]
     variables = {k: float(unscaled(k, x[i], ref, band)) for i, k in enumerate(VARIABLES)}
-    obj = float(mass_of(variables["gas_volume"], variables["piston_volume"], variables["pump_setting"] - variables["p_min"],
-                        variables["gear_ratio"], variables["p_min"]))
+    obj = float(mass_of(*static_args(variables)))
     res = CoDesign(ok, status, variables, dict(ref), float(obj), mass0, rows, int(st["iter_count"]),
                    time.perf_counter() - t0, () if controller_only else hold)
     return res
@@ -551,7 +548,7 @@ def mass_function(est, ref: dict[str, float], figures, mass0: float):
     kg_per_m3 = float(bottle.mass) / float(bottle.gas_volume)
     kg_per_m3_piston = float(piston.mass) / float(piston.gas_volume) - kg_per_m3
     x = [ca.SX.sym(n) for n in STATIC_SYMBOLS]
-    at_ref = [ref["gas_volume"], ref["piston_volume"], ref["pump_setting"] - ref["p_min"], ref["gear_ratio"], ref["p_min"]]
+    at_ref = static_args(ref)
     total = STATIC_FIGURES.index("total_mass")
     mass = (mass0 + kg_per_m3 * (x[0] - ref["gas_volume"]) + kg_per_m3_piston * (x[1] - ref["piston_volume"])
             + figures(*x)[total] - figures(*at_ref)[total])
@@ -648,6 +645,12 @@ STATIC_SYMBOLS = ("gas_volume", "piston_volume", "dr_band", "gear_ratio", "p_min
 pumps' DR band above p_min (p_set - p_min) [Pa], the gear ratio [-] and p_min [Pa]."""
 STATIC_FIGURES = ("precharge", "motor_n_max", "gearbox_input_inertia", "total_mass")
 """The static model's figures the dynamics and the objective read from static_rules."""
+
+
+def static_args(v: dict[str, Any]) -> list:
+    """static_rules' STATIC_SYMBOLS from the co-design's variables ``v`` (SI; numbers or
+    symbols): the DR band is the pump setting above p_min."""
+    return [v["gas_volume"], v["piston_volume"], v["pump_setting"] - v["p_min"], v["gear_ratio"], v["p_min"]]
 
 
 def static_rules(est):

@@ -50,24 +50,20 @@ def stored_co_design(data, path, what: str = "--design") -> tuple[StoredCoDesign
     if not isinstance(g, dict):
         raise InputError(f"{where}.gains_co_design: missing or not an object")
 
-    def positive(key, v):
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not v > 0:
-            raise InputError(f"{where}.gains_co_design.{key}: {v!r:.40} is not a positive number")
+    def within(key, v, lo, hi, what, open_low=False):
+        """``v`` as a float in [lo, hi] ((lo, hi] when ``open_low``), else a one-line InputError."""
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
+                or not (lo < v if open_low else lo <= v) or not v <= hi:
+            raise InputError(f"{where}.{key}: {v!r:.40} is not {what}")
         return float(v)
 
-    values = {k: positive(k, g.get(k)) for k in GAIN_FIELDS}
-    horizon = g.get("horizon")
+    values = {k: within(f"gains_co_design.{k}", g.get(k), 0.0, math.inf, "a positive number", open_low=True)
+              for k in GAIN_FIELDS}
+    horizon, feedforward = g.get("horizon"), g.get("feedforward")
     if horizon is not None:
-        if isinstance(horizon, bool) or not isinstance(horizon, (int, float)) or not math.isfinite(horizon) \
-                or not 0.0 <= horizon <= 10.0:
-            raise InputError(f"{where}.gains_co_design.horizon: {horizon!r:.40} is not a horizon in 0..10 s")
-        horizon = float(horizon)
-    feedforward = g.get("feedforward")
+        horizon = within("gains_co_design.horizon", horizon, 0.0, 10.0, "a horizon in 0..10 s")
     if feedforward is not None:
-        if isinstance(feedforward, bool) or not isinstance(feedforward, (int, float)) or not math.isfinite(feedforward) \
-                or not 0.0 <= feedforward <= 2.0:
-            raise InputError(f"{where}.gains_co_design.feedforward: {feedforward!r:.40} is not a gain in 0..2")
-        feedforward = float(feedforward)
+        feedforward = within("gains_co_design.feedforward", feedforward, 0.0, 2.0, "a gain in 0..2")
     d = block.get("design_co_design")
     if not isinstance(d, dict):
         raise InputError(f"{where}.design_co_design: missing or not an object")
@@ -75,10 +71,8 @@ def stored_co_design(data, path, what: str = "--design") -> tuple[StoredCoDesign
     gains = Gains(**values, source="co-design (from the design file)", horizon=horizon, feedforward=feedforward)
     p_set = block.get("pump_setting_co_design")
     if p_set is not None:
-        if isinstance(p_set, bool) or not isinstance(p_set, (int, float)) or not math.isfinite(p_set) \
-                or not 0.0 < p_set <= float(design.p_max or 1e9):
-            raise InputError(f"{where}.pump_setting_co_design: {p_set!r:.40} is not a pressure in 0..p_max [Pa]")
-        p_set = float(p_set)
+        p_set = within("pump_setting_co_design", p_set, 0.0, float(design.p_max or 1e9), "a pressure in 0..p_max [Pa]",
+                       open_low=True)
     margins = None
     start = block.get("start")
     if isinstance(start, dict) and start.get("margins") is not None:
@@ -87,12 +81,7 @@ def stored_co_design(data, path, what: str = "--design") -> tuple[StoredCoDesign
         m = start["margins"]
         if not isinstance(m, dict) or set(m) != set(REPAIR_MARGINS):
             raise InputError(f"{where}.start.margins: not an object of {', '.join(REPAIR_MARGINS)}")
-        margins = {}
-        for k in REPAIR_MARGINS:
-            v = m[k]
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not 0.0 <= v <= 5.0:
-                raise InputError(f"{where}.start.margins.{k}: {v!r:.40} is not a margin in 0..5")
-            margins[k] = float(v)
+        margins = {k: within(f"start.margins.{k}", m[k], 0.0, 5.0, "a margin in 0..5") for k in REPAIR_MARGINS}
     return StoredCoDesign(design, gains, p_set, block, margins), None
 
 
