@@ -124,9 +124,13 @@ def test_realisations_side_by_side_are_the_dynamic_function_over_both_seeds(opti
         assert r.parallel == (processes > 1)
         f = r.function()
         got_v = [np.array(v).ravel() for v in f(u0)]
-        got_j = np.array(ca.Function("j", [U], [ca.jacobian(ca.vertcat(*f(U)), U)])(u0))
+        jac = ca.Function("j", [U], [ca.jacobian(ca.vertcat(*f(U)), U)])
+        got_j = np.array(jac(u0))
         f(u0)
         assert r.evaluations == 1  # the second call at u0 came from the cache
+        assert np.array_equal(np.array(jac(u0)), got_j) and r.jacobians == 1  # so did the Jacobian
+        jac(u0 * 1.001)
+        assert r.jacobians == 2
     for a, b in zip(got_v, ref_v):
         assert np.array_equal(a, b)
     assert np.array_equal(got_j, ref_j)
@@ -420,6 +424,26 @@ def test_backoff_is_the_one_sided_95_percent_spread():
     assert b == {"dyn.ahc.efficiency": pytest.approx(0.01645, rel=1e-9)}
 
 
+
+def test_backoff_check_puts_the_optimums_spread_in_place_of_the_starts():
+    """codesign.run.backoff_check by hand: a training g of -0.0001 on the ring's lower limit with
+    the start's back-off of 0.0168 in it is +0.0009 with the optimum's 0.0178 (NOT held); the
+    efficiency's -0.0100 with 0.0180 in it is -0.0103 with 0.0177 (held); the full-speed cases
+    carry no back-off and are left out, as is a constraint with no back-off."""
+    from winchopt.codesign.run import backoff_check, backoff_check_text
+
+    rows = [{"id": "dyn.ring_pressure.min[11]", "value": -0.0050}, {"id": "dyn.ring_pressure.min[12]", "value": -0.0001},
+            {"id": "dyn.ring_pressure.min[hoist]", "value": 0.5}, {"id": "dyn.ahc.efficiency[11]", "value": -0.0100},
+            {"id": "dyn.ahc.efficiency[12]", "value": -0.0200}, {"id": "dyn.motor.speed[11]", "value": 0.0}]
+    check = backoff_check(rows, {"dyn.ring_pressure.min": 0.0168, "dyn.ahc.efficiency": 0.0180},
+                          {"dyn.ring_pressure.min": 0.0178, "dyn.ahc.efficiency": 0.0177, "dyn.motor.speed": 0.1})
+    assert set(check) == {"dyn.ring_pressure.min", "dyn.ahc.efficiency"}
+    assert check["dyn.ring_pressure.min"]["worst"] == pytest.approx(0.0009, abs=1e-12)
+    assert not check["dyn.ring_pressure.min"]["held"]
+    assert check["dyn.ahc.efficiency"]["worst"] == pytest.approx(-0.0103, abs=1e-12) and check["dyn.ahc.efficiency"]["held"]
+    text = backoff_check_text(check)
+    assert "dyn.ring_pressure.min 0.0168 -> 0.0178, g +0.0009 NOT held" in text and "g -0.0103 held" in text
+
 def test_calibration_backoff_is_the_spread_of_the_nlp_constraints(optimum):
     """The back-offs are the spread of each backed-off constraint as the NLP states it (the
     efficiency, the KS of the ring-pressure limits) over calibration realisations at the start:
@@ -547,6 +571,17 @@ def test_stage_1_is_solved_again_with_the_gear_ratio_and_p_min_held_when_it_fail
     kept = nlp.CoDesign(True, "Best_Feasible_Iterate (iteration 9 of 60; IPOPT Maximum_Iterations_Exceeded)", dict(v),
                         dict(v), 1.0, 1.0, [], 60, 1.0)
     assert not converged(kept)
+    # a kept iterate that is a KKT point to the acceptable level (nlp.kkt_acceptable) is a solution
+    kkt = nlp.CoDesign(True, "Acceptable_Iterate (iteration 9 of 60; IPOPT Maximum_Iterations_Exceeded; stationarity "
+                       "3.1e-04, complementarity 3.4e-05)", dict(v), dict(v), 1.0, 1.0, [], 60, 1.0)
+    assert converged(kkt)
+    # the leaf ordering names how a leaf's stage 1 ended when it ended on a kept iterate
+    from winchopt.codesign.run import _stage_1_note, leaf_ordering_text
+
+    assert _stage_1_note(leaf.cd) == {} and _stage_1_note(kkt) == {"stage_1": kkt.status}
+    lo = {"kept": True, "bound": 3.0, "co_design": 2.0, "runner_up": [{"kind": "k", "leaf": "y", "objective": 3.0}],
+          "co_designed": [{"leaf": "x", "static": 1.0, "co_design": 2.0, **_stage_1_note(kkt)}]}
+    assert "co-designed 2.0 kg (Acceptable_Iterate (iteration 9 of 60" in leaf_ordering_text(lo)
 
 
 def test_iterate_log_records_ipopt_iterates_and_picks_the_best_feasible():
@@ -565,19 +600,99 @@ def test_iterate_log_records_ipopt_iterates_and_picks_the_best_feasible():
                         "ipopt.sb": "yes", "ipopt.max_iter": 3})
     solver(x0=[0.0, 0.0], ubg=0.0)
     assert len(log.rows) == solver.stats()["iter_count"] + 1
-    for f, xk, gk, _ in log.rows:
+    for f, xk, gk, _, _ in log.rows:
         assert f == pytest.approx((xk[0] - 2) ** 2 + (xk[1] - 1) ** 2, rel=1e-12)
         assert gk[0] == pytest.approx(xk[0] + xk[1] - 2, abs=1e-12)
-    k, f, xb, gb, _ = log.best_feasible(1e-6)
+    k, f, xb, gb, _, _ = log.best_feasible(1e-6)
     assert gb.max() <= 1e-6 and f == min(r[0] for r in log.rows if r[2].max() <= 1e-6)
     assert f < log.rows[0][0]  # better than the start (f = 5 at the origin)
     assert log.improvement(1e-6)[:2] == (k, f)
     assert log.best_feasible(-10.0) is None and log.improvement(-10.0) is None  # no iterate is that far inside
     # an iterate log whose only feasible iterate is the start has no improvement
     start_only = IterateLog(2, 1)
-    start_only.rows = [log.rows[0], (log.rows[0][0] - 1.0, log.rows[0][1], np.array([1.0]), log.rows[0][3])]
+    start_only.rows = [log.rows[0], (log.rows[0][0] - 1.0, log.rows[0][1], np.array([1.0]), *log.rows[0][3:])]
     assert start_only.best_feasible(1e-6)[0] == 0 and start_only.improvement(1e-6) is None
 
+
+
+def test_kkt_residuals_of_a_small_nlp_by_hand():
+    """codesign.nlp.kkt_residuals on min (x0-2)^2 + (x1-1)^2 s.t. x0 + x1 <= 2, x0 <= 1.4: the
+    solution x = (1.4, 0.6) with lam_g = 0.8 (from x1: 2 (0.6 - 1) + lam_g = 0) and lam_x0 = 0.4
+    on the upper bound (2 (1.4 - 2) + 0.8 + lam_x = 0) is stationary and complementary; the
+    same point without the bound's multiplier leaves 0.4 of stationarity; the origin with no
+    multipliers is feasible and has |grad f| = 4; a multiplier on a slack constraint is a
+    complementarity residual of multiplier x slack; IPOPT's own solution passes."""
+    import casadi as ca
+
+    from winchopt.codesign.nlp import IterateLog, kkt_acceptable, kkt_residuals
+
+    x = ca.MX.sym("x", 2)
+    f, g = (x[0] - 2) ** 2 + (x[1] - 1) ** 2, x[0] + x[1] - 2
+    fg = ca.Function("fg", [x], [f, g])
+    lbx, ubx = [-10.0, -10.0], [1.4, 10.0]
+    at = kkt_residuals(fg, [1.4, 0.6], [0.0], [0.8], [0.4, 0.0], lbx, ubx)
+    assert at["stationarity"] == pytest.approx(0.0, abs=1e-12) and at["complementarity"] == pytest.approx(0.0, abs=1e-12)
+    assert kkt_acceptable(at)
+    no_bound = kkt_residuals(fg, [1.4, 0.6], [0.0], [0.8], [0.0, 0.0], lbx, ubx)
+    assert no_bound["stationarity"] == pytest.approx(0.4, rel=1e-12) and not kkt_acceptable(no_bound)
+    origin = kkt_residuals(fg, [0.0, 0.0], [-2.0], [0.0], [0.0, 0.0], lbx, ubx)
+    assert origin["stationarity"] == pytest.approx(4.0, rel=1e-12) and origin["infeasibility"] == 0.0
+    slack = kkt_residuals(fg, [0.0, 0.0], [-2.0], [0.5], [0.0, 0.0], lbx, ubx)
+    assert slack["complementarity"] == pytest.approx(1.0, rel=1e-12) and not kkt_acceptable(slack)
+    wrong_sign = kkt_residuals(fg, [1.4, 0.6], [0.0], [-0.1], [0.0, 0.0], lbx, ubx)
+    assert wrong_sign["multiplier_min"] == pytest.approx(-0.1) and not kkt_acceptable(wrong_sign)
+    # a fixed variable's multiplier takes its gradient: not counted
+    fixed = kkt_residuals(fg, [1.0, 0.6], [-0.4], [0.0], [0.0, 0.0], [1.0, -10.0], [1.0, 10.0])
+    assert fixed["stationarity"] == pytest.approx(0.8, rel=1e-12)  # |2 (0.6 - 1)| of the free x1
+    # IPOPT's solution with the multipliers it reports (CasADi's signs), through the iterate log
+    log = IterateLog(2, 1)
+    solver = ca.nlpsol("s", "ipopt", {"x": x, "f": f, "g": g},
+                       {"iteration_callback": log.callback(), "ipopt.print_level": 0, "print_time": False,
+                        "ipopt.sb": "yes"})
+    sol = solver(x0=[0.0, 0.0], lbx=lbx, ubx=ubx, ubg=0.0)
+    last = log.rows[-1]
+    assert np.allclose(last[1], [1.4, 0.6], atol=1e-6)
+    assert kkt_acceptable(kkt_residuals(fg, last[1], last[2], last[3], last[4], lbx, ubx), tol=1e-6)
+    assert np.allclose(np.array(sol["lam_x"]).ravel(), [0.4, 0.0], atol=1e-6)
+
+
+def test_iterate_log_stops_the_solve_when_it_leaves_a_solution_for_an_infeasible_iterate():
+    """codesign.nlp.IterateLog.leaves_a_solution: a feasible iterate the stop test finds a KKT
+    point to the acceptable level, followed by an infeasible one, stops the solve (once, the
+    feasible iterate named); feasible after feasible, infeasible after infeasible, or a stop
+    test that finds no solution run on; through nlpsol's callback IPOPT then reports
+    User_Requested_Stop."""
+    import casadi as ca
+
+    from winchopt.codesign.nlp import IterateLog
+
+    row = lambda g: (1.0, np.zeros(2), np.array([g]), np.zeros(1), np.zeros(2))  # noqa: E731
+    asked = []
+    log = IterateLog(2, 1, stop=lambda r: asked.append(r) or True)
+    log.rows = [row(-0.1), row(-0.2)]
+    assert not log.leaves_a_solution() and not asked  # still feasible: not even asked
+    log.rows.append(row(0.3))
+    assert log.leaves_a_solution() and log.stopped == 1 and asked[0] is log.rows[1]
+    log.rows.append(row(-0.1))
+    log.rows.append(row(0.3))
+    assert not log.leaves_a_solution() and log.stopped == 1  # once
+    no = IterateLog(2, 1, stop=lambda r: False)
+    no.rows = [row(-0.1), row(0.3)]
+    assert not no.leaves_a_solution() and no.stopped is None
+    both = IterateLog(2, 1, stop=lambda r: True)
+    both.rows = [row(0.2), row(0.3)]
+    assert not both.leaves_a_solution()
+    assert not IterateLog(2, 1).leaves_a_solution()  # no stop test
+    # through IPOPT: min x0 + x1 s.t. x0^2 + x1^2 <= 1 from the feasible origin, its first step
+    # infeasible (a Newton step of the linear objective), the origin taken for a solution
+    x = ca.MX.sym("x", 2)
+    stop = IterateLog(2, 1, stop=lambda r: True)
+    solver = ca.nlpsol("s", "ipopt", {"x": x, "f": x[0] + x[1], "g": x[0] ** 2 + x[1] ** 2 - 1},
+                       {"iteration_callback": stop.callback(), "ipopt.print_level": 0, "print_time": False,
+                        "ipopt.sb": "yes", "ipopt.hessian_approximation": "limited-memory"})
+    solver(x0=[0.0, 0.0], ubg=0.0)
+    assert stop.rows[1][1] == pytest.approx([-1.0, -1.0]) and stop.rows[1][2][0] == pytest.approx(1.0)  # out of the disc
+    assert solver.stats()["return_status"] == "User_Requested_Stop" and stop.stopped == 0 and len(stop.rows) == 2
 
 def test_the_co_designed_design_is_checked_at_the_designers_margins(optimum):
     """The file's requirements carry the margins --repair raised (the sequential design's); the

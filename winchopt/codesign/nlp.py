@@ -130,12 +130,14 @@ class CoDesign:
     wall: float
     held: tuple[str, ...] = ()  # variables held at their start (besides the stage's own)
     note: str = ""
+    kkt: dict[str, float] | None = None  # kkt_residuals of a kept iterate (None: IPOPT's own solution)
 
     def to_dict(self) -> dict[str, Any]:
         return {"ok": self.ok, "status": self.status, "variables": self.variables, "sequential": self.sequential,
                 "objective": self.objective, "objective_sequential": self.objective_sequential,
                 "gain": self.objective_sequential - self.objective, "constraints": self.constraints,
                 "iterations": self.iterations, "wall": round(self.wall, 1), "held": list(self.held), "note": self.note,
+                **({"kkt": self.kkt} if self.kkt is not None else {}),
                 "method": "single shooting per realisation, CVODES forward sensitivities, KS-aggregated path constraints, IPOPT (L-BFGS Hessian)"}
 
 
@@ -401,7 +403,12 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
     if controller_only:  # the hardware as built
         for k in HARDWARE:
             lbx[VARIABLES.index(k)] = ubx[VARIABLES.index(k)] = 1.0
-    log = IterateLog(len(VARIABLES) + 1, int(g.numel()))
+    fg = ca.Function("fg", [U, eta], [J, g])
+
+    def at_solution(row) -> bool:  # IterateLog's stop test: a KKT point to the acceptable level
+        return kkt_acceptable(kkt_residuals(fg, row[1], row[2], row[3], row[4], lbx, ubx))
+
+    log = IterateLog(len(VARIABLES) + 1, int(g.numel()), stop=at_solution)
     solver = ca.nlpsol("codesign", "ipopt", {"x": ca.vertcat(U, eta), "f": J, "g": g},
                        {"iteration_callback": log.callback(),
                         "ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes", "ipopt.max_iter": max_iter,
@@ -441,15 +448,23 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
     ok = bool(st["success"]) or status in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
     x, gv, lam = (np.array(sol[k]).ravel() for k in ("x", "g", "lam_g"))
     x = x[: len(VARIABLES)]
+    kkt = None
     if not ok:  # the best feasible iterate, when IPOPT passed one better than its start
         best = log.improvement(FEASIBLE_TOL)
         if best is not None:
-            k, _, xb, _, lam = best
+            k, _, xb, _, lam, lam_x = best
             # its constraints evaluated again at its point (not taken from the callback's copy)
             g_at = np.array(ca.Function("g", [U, eta], [g])(xb[: len(VARIABLES)], xb[-1])).ravel()
             if g_at.max() <= FEASIBLE_TOL:
                 x, gv, ok = xb[: len(VARIABLES)], g_at, True
-                status = f"Best_Feasible_Iterate (iteration {k} of {int(st['iter_count'])}; IPOPT {status})"
+                # a KKT point within IPOPT's acceptable tolerance, on its own gradients, is a
+                # (local) solution to the acceptable level whichever iterate IPOPT stopped at
+                kkt = kkt_residuals(fg, xb, g_at, lam, lam_x, lbx, ubx)
+                kind = "Acceptable_Iterate" if kkt_acceptable(kkt) else "Best_Feasible_Iterate"
+                why = (f"stopped as IPOPT left iterate {log.stopped}, a solution to the acceptable level, for an "
+                       "infeasible one" if log.stopped is not None else f"IPOPT {status}")
+                status = (f"{kind} (iteration {k} of {int(st['iter_count'])}; {why}; stationarity "
+                          f"{kkt['stationarity']:.1e}, complementarity {kkt['complementarity']:.1e})")
     # binding: active within the solve's acceptable tolerance, with a multiplier above the
     # interior point's residual ones (~1e-5 on the inactive constraints)
     rows = [{"id": n, "value": float(v), "multiplier": float(m), "binding": bool(v > -1e-3 and m > 1e-4)}
@@ -457,8 +472,52 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
     variables = {k: float(unscaled(k, x[i], ref, band)) for i, k in enumerate(VARIABLES)}
     obj = float(mass_of(*static_args(variables)))
     res = CoDesign(ok, status, variables, dict(ref), float(obj), mass0, rows, int(st["iter_count"]),
-                   time.perf_counter() - t0, () if controller_only else hold)
+                   time.perf_counter() - t0, () if controller_only else hold, kkt=kkt)
     return res
+
+
+ACCEPTABLE_TOL = 1e-3
+"""The KKT residuals (kkt_residuals) an iterate IPOPT passed must keep to count as a solution
+to the acceptable level: IPOPT's acceptable_tol of the solve (the objective is the mass over
+the sizing's, so 1e-3 of stationarity a unit of a scaled variable is ~60 kg at 50 t for a step
+of 100 %; the rounding to whole bottles is 85 kg)."""
+
+
+def kkt_residuals(fg, x, g, lam_g, lam_x, lbx, ubx) -> dict[str, float]:
+    """First-order optimality of the point ``x`` of min f s.t. g <= 0, lbx <= x <= ubx with the
+    multipliers ``lam_g`` (>= 0) and ``lam_x`` (CasADi's signs: grad f + J_g^T lam_g + lam_x = 0
+    at a KKT point, lam_x > 0 on an upper bound), ``fg`` a CasADi Function x -> (f, g) split as
+    the NLP's x (the design's variables, the epigraph): the stationarity max |grad_x L| over the
+    free variables (a fixed one's multiplier takes its gradient, whatever it is), the
+    complementarity max over the constraints and bounds of |multiplier x slack|, the primal
+    infeasibility max(g, 0) and the least multiplier of an inequality (negative: the wrong sign,
+    a constraint pulling the wrong way).  Nocedal & Wright, Numerical Optimization, 2nd ed.
+    (2006), Th. 12.1; the same residuals as IPOPT's optimality error (Waechter & Biegler 2006,
+    Math. Prog. 106, eq. 5) without its scaling, so no looser than it."""
+    import casadi as ca
+
+    X = ca.MX.sym("x", len(x))
+    split = [X[: fg.size1_in(0)], X[fg.size1_in(0):]] if fg.n_in() == 2 else [X]
+    f_x, g_x = fg(*split)
+    jac = ca.Function("kkt", [X], [ca.jacobian(f_x, X), ca.jacobian(g_x, X)])
+    df, dg = (np.array(v) for v in jac(x))
+    x, lam_g, lam_x = (np.asarray(v, dtype=float).ravel() for v in (x, lam_g, lam_x))
+    lbx, ubx = np.asarray(lbx, dtype=float), np.asarray(ubx, dtype=float)
+    free = ubx > lbx
+    grad = df.ravel() + dg.T @ lam_g + lam_x
+    slack_x = np.where(lam_x > 0.0, ubx - x, x - lbx)
+    return {"stationarity": float(np.max(np.abs(grad[free]), initial=0.0)),
+            "complementarity": float(max(np.max(np.abs(lam_g * np.maximum(-np.asarray(g), 0.0)), initial=0.0),
+                                         np.max(np.abs(lam_x * slack_x)[free], initial=0.0))),
+            "infeasibility": float(max(np.max(np.asarray(g), initial=0.0), 0.0)),
+            "multiplier_min": float(np.min(lam_g, initial=0.0))}
+
+
+def kkt_acceptable(kkt: dict[str, float], tol: float = ACCEPTABLE_TOL) -> bool:
+    """Whether kkt_residuals are those of a solution to the acceptable level ``tol``: stationary
+    and complementary within it, feasible within FEASIBLE_TOL, no multiplier below -tol."""
+    return (kkt["stationarity"] <= tol and kkt["complementarity"] <= tol and kkt["infeasibility"] <= FEASIBLE_TOL
+            and kkt["multiplier_min"] >= -tol)
 
 
 FEASIBLE_TOL = 1e-6
@@ -467,18 +526,36 @@ constr_viol_tol here)."""
 
 
 class IterateLog:
-    """IPOPT's iterates (x, f, g, lam_g) through nlpsol's iteration_callback, a CasADi Callback
+    """IPOPT's iterates (f, x, g, lam_g, lam_x) through nlpsol's iteration_callback, a CasADi Callback
     built on first use: when IPOPT stops without a solution (its L-BFGS steps can leave a
     feasible set it had nearly converged in, along directions the objective hardly sees), the
     best feasible iterate it passed is a design that keeps every constraint and improves on the
     start, and it is kept, said so in the status."""
 
-    def __init__(self, nx: int, ng: int):
+    def __init__(self, nx: int, ng: int, stop=None):
         self.nx, self.ng, self.rows = nx, ng, []
+        self.stop = stop  # row -> bool: whether a feasible iterate is a solution to the acceptable level
+        self.stopped: int | None = None  # the iterate the solve was stopped for (stop), if it was
         self._cb = None
 
+    def leaves_a_solution(self) -> bool:
+        """Whether IPOPT's last step left a feasible iterate that ``stop`` finds a solution to the
+        acceptable level (kkt_acceptable) for an infeasible one: the solve is stopped there (the
+        L-BFGS step out of the feasible set a solve had converged in, along a direction the
+        objective hardly sees; at 50 t it then ran on for 50 iterations without coming back),
+        and that iterate is the result (codesign's best feasible iterate)."""
+        if self.stop is None or self.stopped is not None or len(self.rows) < 2:
+            return False
+        prev, cur = self.rows[-2], self.rows[-1]
+        if not (cur[2].size and cur[2].max() > FEASIBLE_TOL) or (prev[2].size and prev[2].max() > FEASIBLE_TOL):
+            return False
+        if self.stop(prev):
+            self.stopped = len(self.rows) - 2
+            return True
+        return False
+
     def best_feasible(self, tol: float):
-        """(iteration, f, x, g, lam_g) of the feasible iterate of least f, or None."""
+        """(iteration, f, x, g, lam_g, lam_x) of the feasible iterate of least f, or None."""
         ok = [(k, *r) for k, r in enumerate(self.rows) if r[2].size == 0 or r[2].max() <= tol]
         return min(ok, key=lambda r: r[1]) if ok else None
 
@@ -523,8 +600,8 @@ class IterateLog:
                 names = [ca.nlpsol_out(i) for i in range(ca.nlpsol_n_out())]
                 a = dict(zip(names, arg))
                 log.rows.append((float(a["f"]), np.array(a["x"]).ravel().copy(), np.array(a["g"]).ravel().copy(),
-                                 np.array(a["lam_g"]).ravel().copy()))
-                return [0]
+                                 np.array(a["lam_g"]).ravel().copy(), np.array(a["lam_x"]).ravel().copy()))
+                return [1 if log.leaves_a_solution() else 0]  # 1: IPOPT stops (User_Requested_Stop)
 
         if self._cb is None:
             self._cb = _Log()  # kept: CasADi holds callbacks by reference

@@ -88,7 +88,8 @@ class Realisations:
         else:
             self._local = [_jacobian_of(build(seed)) for seed in self.seeds]
         self._cache: dict[bytes, np.ndarray] = {}
-        self.evaluations = 0
+        self._jac_cache: dict[bytes, tuple] = {}  # the Jacobians asked for last (a KKT test at an iterate IPOPT has
+        self.evaluations = 0                      # already differentiated asks again: nlp.IterateLog)
         self.jacobians = 0
 
     @property
@@ -125,15 +126,21 @@ class Realisations:
         return self._stack(hit)
 
     def jacobian(self, u):
-        self.jacobians += 1
-        vals, jacs = self._ask("j", u)
-        self._remember(np.asarray(u, dtype=float).tobytes(), vals)
+        key = np.asarray(u, dtype=float).tobytes()
+        hit = self._jac_cache.get(key)
+        if hit is None:
+            self.jacobians += 1
+            vals, jacs = self._ask("j", u)
+            self._remember(key, vals)
+            hit = self._remember(key, (vals, jacs), self._jac_cache)
+        vals, jacs = hit
         return self._stack(vals), self._stack(jacs)
 
-    def _remember(self, key, vals):
-        if len(self._cache) >= CACHE_POINTS:
-            self._cache.pop(next(iter(self._cache)))
-        self._cache[key] = vals
+    def _remember(self, key, vals, cache=None):
+        cache = self._cache if cache is None else cache
+        if len(cache) >= CACHE_POINTS:
+            cache.pop(next(iter(cache)))
+        cache[key] = vals
         return vals
 
     def close(self) -> None:
@@ -193,8 +200,8 @@ def _callback_classes():
             self.realisations = realisations
             realisations.sizes = (len(realisations.seeds), len(realisations.seeds) * realisations.n_ks,
                                   len(realisations.seeds))
-            self._jac = None
-            self.construct("codesign_dynamics", {})
+            self._jacs = []  # every Jacobian callback made: CasADi holds callbacks by reference, and a
+            self.construct("codesign_dynamics", {})  # KKT test (nlp.kkt_residuals) asks for another mid-solve
 
         def get_n_in(self):
             return 1
@@ -218,8 +225,8 @@ def _callback_classes():
             return True
 
         def get_jacobian(self, name, inames, onames, opts):
-            self._jac = Jacobian(self, name, opts)  # kept: CasADi holds callbacks by reference
-            return self._jac
+            self._jacs.append(Jacobian(self, name, opts))
+            return self._jacs[-1]
 
     return Dynamics
 

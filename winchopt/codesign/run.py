@@ -8,17 +8,19 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 
-def check_cases(est, gains, held_out, settings=None) -> dict[str, Any]:
-    """Every verification load case (winchopt.dynamics.verify.load_cases) and the held-out sea
-    realisations (60 s each, seeds ``held_out``) with ``gains``: their criteria and efficiencies."""
+def check_cases(est, gains, held_out, settings=None, verification: bool = True) -> dict[str, Any]:
+    """Every verification load case (winchopt.dynamics.verify.load_cases; not with
+    ``verification`` False) and the held-out sea realisations (60 s each, seeds ``held_out``)
+    with ``gains``: their criteria and efficiencies."""
     from ..dynamics.params import ModelSettings
     from ..dynamics.verify import CASE_START, SEA_CASE_LENGTH, SEA_COMPONENTS, criteria, load_cases
     from ..operability import run_load_case
 
     s = settings or ModelSettings()
     req = est.requirements
-    cases = load_cases(req) + [(f"held-{k}", "irregular", {"seed": k, "t_end": CASE_START + SEA_CASE_LENGTH,
-                                                            "components": SEA_COMPONENTS}) for k in held_out]
+    held_cases = [(f"held-{k}", "irregular", {"seed": k, "t_end": CASE_START + SEA_CASE_LENGTH, "components": SEA_COMPONENTS})
+                  for k in held_out]
+    cases = (load_cases(req) if verification else []) + held_cases
     from ..errors import NumericalFailure
 
     rows = []
@@ -88,8 +90,17 @@ def rounded_bank(est, gas_volume: float, piston_volume: float | None = None):
 
 
 def converged(cd) -> bool:
-    """Whether a co-design stage's IPOPT solve converged (not a kept best feasible iterate)."""
+    """Whether a co-design stage reached a solution: IPOPT's own, or an iterate it passed that
+    is a KKT point to the acceptable level (nlp.kkt_acceptable: "Acceptable_Iterate"); not a
+    kept best feasible iterate that is no such point."""
     return cd.ok and not str(cd.status).startswith("Best_Feasible_Iterate")
+
+
+def _stage_1_note(cd) -> dict[str, str]:
+    """{"stage_1": its status} for a leaf whose stage 1 ended on a kept iterate (the leaf
+    ordering names how each co-designed leaf's mass was reached), else nothing."""
+    kept = str(cd.status).startswith(("Acceptable_Iterate", "Best_Feasible_Iterate"))
+    return {"stage_1": str(cd.status)} if kept else {}
 
 
 def with_hardware(est, variables: dict[str, float]):
@@ -219,22 +230,24 @@ def co_design_sizing(result, *, settings=None, max_iter: int = 60, open_loop: bo
     from ..dynamics.params import ModelSettings, params_from_estimate
     from ..dynamics.tuning import choose_gains
     from ..sizing.search import leaf_of
-    from .nlp import HELD_OUT, gains_of
+    from .nlp import HELD_OUT, calibration_backoff, gains_of
 
     seq_est = result.estimate
     leaf, start = _start_of(result, settings)
     est = leaf.estimate
     g_seq = choose_gains(params_from_estimate(seq_est, settings))
     best = _co_design_leaf(est, settings=settings, max_iter=max_iter, start=start)
-    tried = [{"leaf": leaf_of(est.design), "static": float(est.figures["total_mass"]), "co_design": best.mass}]
+    tried = [{"leaf": leaf_of(est.design), "static": float(est.figures["total_mass"]), "co_design": best.mass,
+              **_stage_1_note(best.cd)}]
     order = leaf_ordering(leaf.requirements, [t["leaf"] for t in tried], best.mass, pins)
     while not order["kept"] and len(tried) <= other_leaves:
         nxt = order["runner_up"][0]
         try:
             k = _co_design_other_leaf(leaf, nxt["design"], pins, settings=settings, max_iter=max_iter)
-            tried.append({"leaf": leaf_of(nxt["design"]), "static": nxt["objective"], "co_design": k.mass})
+            tried.append({"leaf": leaf_of(nxt["design"]), "static": nxt["objective"], "co_design": k.mass,
+                          **_stage_1_note(k.cd)})
             if not converged(k.cd):  # its mass is an upper estimate of the leaf's co-design, no bound
-                tried[-1]["failed"] = f"stage 1 did not converge ({k.cd.status})"
+                tried[-1]["failed"] = "stage 1 did not converge: its mass is an upper estimate of the leaf's co-design"
         except Exception as exc:  # noqa: BLE001 - recorded, and the ordering left uncertified below
             tried.append({"leaf": leaf_of(nxt["design"]), "static": nxt["objective"], "co_design": None,
                           "failed": f"{type(exc).__name__}: {exc}"})
@@ -246,7 +259,7 @@ def co_design_sizing(result, *, settings=None, max_iter: int = 60, open_loop: bo
         order["kept"] = False
     order["co_designed"] = [{"leaf": f"{t['leaf'][0][0]}, {t['leaf'][0][1]} layers, {t['leaf'][0][3]} x {t['leaf'][0][2]}, "
                                      f"{t['leaf'][1][1]} x {t['leaf'][1][0]} pumps", "static": t["static"],
-                             "co_design": t["co_design"], **({"failed": t["failed"]} if "failed" in t else {})}
+                             "co_design": t["co_design"], **{k: t[k] for k in ("stage_1", "failed") if k in t}}
                             for t in tried]
     g_cd = gains_of(best.final.variables)
     seq, co = side_by_side(check_cases, [(seq_est, g_seq, HELD_OUT, settings),
@@ -259,6 +272,9 @@ def co_design_sizing(result, *, settings=None, max_iter: int = 60, open_loop: bo
     out["variables_co_design"] = dict(best.final.variables, gas_volume=float(best.est_cd.figures["gas_volume"]),
                                       piston_volume=float(best.est_cd.figures["piston_volume"]))
     out["backoff"] = best.backoff
+    # the spread the back-offs stand for, measured again where the co-design ended
+    out["backoff_at_optimum"] = backoff_check(best.final.constraints, best.backoff, calibration_backoff(
+        best.est_cd, settings=settings, gains=best.gains, start=best.final.variables))
     if open_loop:
         from .openloop import open_loop_bound
 
@@ -266,6 +282,40 @@ def co_design_sizing(result, *, settings=None, max_iter: int = 60, open_loop: bo
         out["open_loop"] = open_loop_bound(best.est_cd, best.final.variables, best.gains, length=OPEN_LOOP_LENGTH,
                                            settings=settings, max_iter=OPEN_LOOP_ITERATIONS)
     return out
+
+
+def backoff_check(constraints, start: dict[str, float], optimum: dict[str, float]) -> dict[str, dict[str, Any]]:
+    """Whether the co-designed design keeps the back-offs its own spread asks for: the back-offs
+    were measured at the NLP's start (``start``, nlp.calibration_backoff), the spread of the
+    same calibration realisations at the co-designed design and controller is ``optimum``; for
+    each backed-off constraint, its worst value on the training sea realisations (``constraints``,
+    the final stage's rows: g with the start's back-off in it) with the optimum's back-off in
+    place of the start's, and whether that still holds (g <= 0: the ~95 % probability the
+    back-off stands for holds at the design handed out; docs/co-design.md 'Back-off')."""
+    from .nlp import BACKED_OFF, FEASIBLE_TOL, SPEED_CASES
+
+    out = {}
+    for name in BACKED_OFF:
+        if name not in start or name not in optimum:
+            continue
+        rows = [c["value"] for c in constraints if c["id"].split("[", 1)[0] == name
+                and c["id"].split("[", 1)[1][:-1] not in SPEED_CASES]
+        if not rows:
+            continue
+        worst = max(rows) - start[name] + optimum[name]
+        out[name] = {"start": float(start[name]), "optimum": float(optimum[name]), "worst": float(worst),
+                     "held": bool(worst <= FEASIBLE_TOL)}
+    return out
+
+
+def backoff_check_text(check: dict[str, dict[str, Any]]) -> str:
+    """One line on backoff_check (terminal, Co-design sheet)."""
+    from .nlp import CALIBRATION
+
+    return (f"back-offs measured again at the co-designed design ({len(CALIBRATION)} calibration realisations; at the "
+            "start -> here; the worst training g with it, <= 0 holds): "
+            + "; ".join(f"{k} {v['start']:.4f} -> {v['optimum']:.4f}, g {v['worst']:+.4f} "
+                        + ("held" if v["held"] else "NOT held") for k, v in check.items()))
 
 
 def leaf_ordering(req, leaves, mass_co_design: float, pins=None) -> dict[str, Any]:
@@ -290,7 +340,7 @@ def leaf_ordering_text(lo: dict[str, Any]) -> str:
     """One paragraph on the leaf ordering of a co_design block (terminal, Co-design sheet)."""
     kg = lambda v: "none" if v is None else f"{v:,.1f} kg"  # noqa: E731
     done = "; ".join(f"{t['leaf']}: static {kg(t['static'])}, co-designed {kg(t['co_design'])}"
-                     + (f" ({t['failed']})" if t.get("failed") else "") for t in lo.get("co_designed", []))
+                     + "".join(f" ({t[k]})" for k in ("stage_1", "failed") if t.get(k)) for t in lo.get("co_designed", []))
     ru = [e for e in lo["runner_up"] if e["objective"] is not None]
     nxt = f"{ru[0]['kind']}: {ru[0]['leaf']}" if ru else "no other leaf is feasible"
     verdict = ("kept: no other leaf's co-design can be lighter (it meets the same static rules)" if lo["kept"] else
@@ -391,6 +441,8 @@ def co_design_text(cd: dict[str, Any]) -> str:
     if cd.get("backoff"):
         lines.append(f"back-off kept on the training realisations ({BACKOFF_QUANTILE} x the spread over {len(CALIBRATION)} "
                      "calibration realisations at the NLP's start, normalised as g): " + ", ".join(f"{k} {v:.4f}" for k, v in cd["backoff"].items()))
+    if cd.get("backoff_at_optimum"):
+        lines.append(backoff_check_text(cd["backoff_at_optimum"]))
     o = cd["objective_rounded"]
     lines.append(f"objective (total mass, bank rounded to whole bottles): sequential {o['sequential']:.1f} kg, "
                  f"co-design {o['co_design']:.1f} kg, gain {o['gain']:.1f} kg "

@@ -201,6 +201,12 @@ def co_design_sheet(ws, cd: dict[str, Any]) -> None:
 
             row += 1
             _note(ws, row, "leaf ordering " + leaf_ordering_text(lo), ncol)
+        if isinstance(cd.get("backoff_at_optimum"), dict) and cd["backoff_at_optimum"]:
+            from ..codesign.run import backoff_check_text
+
+            row += 1
+            _note(ws, row, backoff_check_text(cd["backoff_at_optimum"]), ncol,
+                  bold=not all(v.get("held") for v in cd["backoff_at_optimum"].values()))
     s, k = cd.get("check_sequential"), cd.get("check_co_design")
     if isinstance(s, dict) and isinstance(k, dict):
         row += 2

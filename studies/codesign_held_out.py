@@ -1,0 +1,129 @@
+"""The co-design's held-out test made larger: the sequential and the co-designed design of
+co-designed design files (``winchopt size ... --co-design --out FILE``) on N more irregular-sea
+realisations, none of them trained on, calibrated on, in the verification or among the five
+the file's own comparison holds out (seeds 106 onwards; docs/co-design.md 'Held-out test').
+
+Each realisation is run as the verification runs a sea case (60 s of full sea after the
+operating state, the motion sensor seeded alike) with every criterion of
+winchopt.dynamics.verify; the CSV has one row per design, kind and seed, the PNG the
+compensation efficiency per seed against the requirement, a failed realisation marked.
+
+    python studies/codesign_held_out.py cd10.json cd50.json --force
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+FIRST_SEED = 106
+"""The first seed of the study (the file's comparison holds out 101..105)."""
+
+
+def designs_of(path: str):
+    """(SWL [kg], [(kind, estimate, gains, settings)]) of a co-designed design file: the
+    sequential design with its tuned gains, the co-designed design, controller and pump setting
+    at the designer's margins (as ``winchopt simulate --design`` and ``--sequential`` run them)."""
+    from winchopt.codesign.stored import requirements_of, settings_of, stored_co_design
+    from winchopt.commands.estimate import load_design_file
+    from winchopt.dynamics.model import Gains
+    from winchopt.dynamics.params import ModelSettings
+    from winchopt.estimate import estimate
+    from winchopt.requirements import InputError
+
+    data = json.loads(Path(path).read_text())
+    req, design = load_design_file(path, data=data)
+    stored, note = stored_co_design(data, path)
+    if stored is None:
+        raise InputError(f"{path}: no co-design in the file ({note or 'size it with --co-design'})")
+    g = data["co_design"]["gains_sequential"]
+    seq = Gains(**{k: g[k] for k in ("kp", "ki", "kx", "tt")}, source="sequential",
+                **{k: g[k] for k in ("horizon", "feedforward") if g.get(k) is not None})
+    return float(req.swl), [("sequential", estimate(req, design), seq, ModelSettings()),
+                            ("co-design", estimate(requirements_of(stored, req), stored.design), stored.gains,
+                             settings_of(stored, ModelSettings()))]
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("designs", nargs="+", help="co-designed design files (size --co-design --out)")
+    ap.add_argument("--seeds", type=int, default=30, help="realisations per design (default 30, seeds 106 onwards)")
+    ap.add_argument("--out-dir", default=str(HERE), help="folder of the CSV and PNG (default: studies/)")
+    ap.add_argument("--force", action="store_true", help="overwrite the committed outputs")
+    args = ap.parse_args()
+    import numpy as np
+    import pandas as pd
+
+    from winchopt.codesign.run import check_cases, side_by_side
+    from winchopt.fileio import check_target, write_atomic
+    from winchopt.requirements import InputError
+
+    if args.seeds < 1:
+        raise InputError(f"--seeds: {args.seeds} must be at least 1")
+    out = Path(args.out_dir)
+    csv, png = out / "codesign_held_out.csv", out / "codesign_held_out.png"
+    for p in (csv, png):
+        check_target(p, args.force)
+    seeds = tuple(range(FIRST_SEED, FIRST_SEED + args.seeds))
+    rows = []
+    for path in args.designs:
+        swl, runs = designs_of(path)
+        results = side_by_side(check_cases, [(est, g, seeds, s, False) for _, est, g, s in runs])
+        for (kind, est, _, _), res in zip(runs, results):
+            for case in res["cases"]:
+                rows.append({"file": Path(path).name, "swl_t": swl / 1e3, "kind": kind, "seed": int(case["case"].split("-")[1]),
+                             "total_mass_kg": float(est.figures["total_mass"]), "passed": case["passed"],
+                             "efficiency": case["efficiency"], "required": est.requirements.ahc_efficiency,
+                             "failed": "; ".join(case["failed"])})
+    df = pd.DataFrame(rows)
+    write_atomic(csv, lambda p: df.to_csv(p, index=False, float_format="%.10g"), args.force)
+    write_atomic(png, lambda p: _plot(df, p), args.force)
+    for (name, kind), part in df.groupby(["file", "kind"], sort=False):
+        eff = part["efficiency"].to_numpy(dtype=float)
+        print(f"{name} {kind}: {part['total_mass_kg'].iloc[0]:,.1f} kg, passed {int(part['passed'].sum())}/{len(part)}, "
+              f"efficiency min/mean {100 * np.nanmin(eff):.2f} / {100 * np.nanmean(eff):.2f} %"
+              + (f"; failed seeds {', '.join(str(s) for s in part.loc[~part['passed'], 'seed'])}" if not part["passed"].all() else ""))
+    print(f"wrote {csv}, {png}")
+    return 0
+
+
+def _plot(df, path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    files = list(dict.fromkeys(df["file"]))
+    fig, axes = plt.subplots(len(files), 1, figsize=(9, 3.2 * len(files)), squeeze=False)
+    for ax, name in zip(axes[:, 0], files):
+        part = df[df["file"] == name]
+        for kind, marker, color in (("sequential", "o", "tab:gray"), ("co-design", "s", "tab:blue")):
+            k = part[part["kind"] == kind]
+            if k.empty:
+                continue
+            ax.plot(k["seed"], 100 * k["efficiency"], marker=marker, ls="-", lw=0.8, color=color,
+                    label=f"{kind} ({k['total_mass_kg'].iloc[0]:,.0f} kg, {int(k['passed'].sum())}/{len(k)} pass)")
+            bad = k[~k["passed"]]
+            ax.plot(bad["seed"], 100 * bad["efficiency"], ls="none", marker="x", ms=10, mew=2, color="tab:red")
+        ax.axhline(100 * part["required"].iloc[0], color="k", ls="--", lw=1, label="required efficiency")
+        ax.set_title(f"{part['swl_t'].iloc[0]:g} t ({name}): held-out realisations, x = a criterion failed")
+        ax.set_xlabel("realisation (seed)")
+        ax.set_ylabel("compensation efficiency [%]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="lower left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, format="png")
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    from winchopt.errors import OutputError
+    from winchopt.requirements import InputError
+
+    try:
+        sys.exit(main())
+    except (InputError, OutputError, OSError, json.JSONDecodeError) as exc:  # bad input: one line, exit 2
+        print(f"codesign_held_out: {exc}", file=sys.stderr)
+        sys.exit(2)

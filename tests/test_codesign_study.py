@@ -1,0 +1,76 @@
+"""studies/codesign_held_out.py and its committed outputs: the 10 t and 50 t co-designed design
+files it reads belong to this code (their designs estimate to the CSV's masses, the co-designed
+one passes every static rule at the designer's margins), a seed of the committed CSV is
+reproduced by running the script again, and bad input is one line with exit status 2."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+STUDIES = ROOT / "studies"
+FILES = ("codesign_10t.json", "codesign_50t.json")
+
+
+def _load(name):
+    sys.path.insert(0, str(STUDIES))
+    try:
+        import codesign_held_out as study
+    finally:
+        sys.path.pop(0)
+    return study.designs_of(str(STUDIES / name))
+
+
+@pytest.mark.parametrize("name", FILES)
+def test_committed_files_estimate_to_the_csv(name):
+    df = pd.read_csv(STUDIES / "codesign_held_out.csv")
+    part = df[df["file"] == name]
+    swl, runs = _load(name)
+    assert part["swl_t"].unique().tolist() == [swl / 1e3]
+    for kind, est, gains, settings in runs:
+        rows = part[part["kind"] == kind]
+        assert rows["seed"].tolist() == list(range(106, 106 + len(rows))) and len(rows) >= 30
+        assert rows["total_mass_kg"].unique() == pytest.approx([float(est.figures["total_mass"])], rel=1e-9)  # 10 digits
+        # every failed realisation names the criterion it failed
+        assert (rows.loc[~rows["passed"], "failed"].str.len() > 0).all()
+    seq, co = runs[0][1], runs[1][1]
+    assert co.passed  # the co-designed design's static rules at the designer's margins
+    assert float(co.figures["total_mass"]) < float(seq.figures["total_mass"])
+    data = json.loads((STUDIES / name).read_text())
+    assert data["co_design"]["objective_rounded"]["co_design"] == pytest.approx(float(co.figures["total_mass"]), rel=1e-12)
+
+
+@pytest.mark.slow
+def test_the_script_reproduces_a_committed_seed(tmp_path):
+    """Seed 106 of the 10 t file run again: the same pass/fail and efficiency as committed."""
+    r = subprocess.run([sys.executable, str(STUDIES / "codesign_held_out.py"), str(STUDIES / FILES[0]), "--seeds", "1",
+                        "--out-dir", str(tmp_path)], capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    new = pd.read_csv(tmp_path / "codesign_held_out.csv")
+    old = pd.read_csv(STUDIES / "codesign_held_out.csv")
+    old = old[(old["file"] == FILES[0]) & (old["seed"] == 106)]
+    assert new["kind"].tolist() == old["kind"].tolist() == ["sequential", "co-design"]
+    assert new["passed"].tolist() == old["passed"].tolist()
+    assert new["efficiency"].to_numpy() == pytest.approx(old["efficiency"].to_numpy(), rel=1e-9)  # the CSV's 10 digits
+    assert (tmp_path / "codesign_held_out.png").stat().st_size > 10_000
+    # the outputs are not overwritten without --force
+    again = subprocess.run([sys.executable, str(STUDIES / "codesign_held_out.py"), str(STUDIES / FILES[0]), "--seeds", "1",
+                            "--out-dir", str(tmp_path)], capture_output=True, text=True, cwd=tmp_path)
+    assert again.returncode == 2 and len(again.stderr.strip().splitlines()) == 1 and "--force" in again.stderr
+
+
+@pytest.mark.parametrize("args, needle", [(["--seeds", "0"], "--seeds"), ([], "no co-design")])
+def test_bad_input_is_one_line_exit_2(tmp_path, args, needle):
+    plain = tmp_path / "plain.json"
+    data = json.loads((STUDIES / FILES[0]).read_text())
+    data.pop("co_design")
+    plain.write_text(json.dumps(data))
+    target = str(STUDIES / FILES[0]) if args else str(plain)
+    r = subprocess.run([sys.executable, str(STUDIES / "codesign_held_out.py"), target, *args, "--out-dir", str(tmp_path)],
+                       capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode == 2 and needle in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
