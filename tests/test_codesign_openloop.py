@@ -12,7 +12,7 @@ pytestmark = pytest.mark.slow
 @pytest.fixture(scope="module")
 def bound():
     """The bound for the 10 t optimum (Hs 4 m, Tp 10 s) with its tuned controller, on 2 s of full
-    sea between the ramps, three IPOPT iterations: the design, the variables and the result."""
+    sea between the ramps: the design, the variables and the result."""
     from winchopt.codesign.openloop import open_loop_bound
     from winchopt.codesign.run import sequential_variables
     from winchopt.dynamics.params import params_from_estimate
@@ -23,7 +23,7 @@ def bound():
     est = size_design(Requirements(swl=10000.0, hs=4.0, tp=10.0)).estimate
     g = choose_gains(params_from_estimate(est))
     v = sequential_variables(est, g)
-    return est, v, g, open_loop_bound(est, v, g, length=2.0, max_iter=3)
+    return est, v, g, open_loop_bound(est, v, g, length=2.0, max_iter=30)
 
 
 def test_zero_command_is_the_controller_and_the_command_enters_as_the_line_speed(bound):
@@ -55,14 +55,19 @@ def test_zero_command_is_the_controller_and_the_command_enters_as_the_line_speed
     assert drop == pytest.approx(0.01 * t_end, abs=0.01 * 1.0)
 
 
-def test_known_sea_beats_the_motion_sensor_and_the_bound_is_the_best_command_run(bound):
+def test_known_sea_beats_the_motion_sensor_and_the_bound_is_a_kkt_point(bound):
     """The known-sea command (the true heave speed handed to the loop in place of the sensor's
-    lagged, noisy prediction) compensates better than the controller; the bound is the better
-    of that start and IPOPT's best feasible iterate, evaluated again and within every
-    constraint; the gap is the bound less the controller's efficiency."""
+    lagged, noisy prediction) compensates better than the controller; the least squares from it
+    converges (first-order optimality under 1e-6) to a better command that keeps every dynamic
+    constraint inactive, so a KKT point of the constrained problem with zero multipliers; the
+    gap is the bound less the controller's efficiency."""
     est, v, g, ol = bound
     assert ol["efficiency_known_sea_start"] > ol["efficiency_co_design"] + 0.01
-    assert ol["efficiency_open_loop"] >= ol["efficiency_known_sea_start"]
+    assert ol["status"] == "Solve_Succeeded" and ol["best_command"] == "Gauss-Newton"
+    assert float(ol["method"].rsplit("optimality ", 1)[1].rstrip(")")) < 1e-6
+    assert ol["efficiency_open_loop"] > ol["efficiency_known_sea_start"] + 1e-3
+    assert max(c["value"] for c in ol["constraints"]) <= -1e-3  # every constraint inactive (INACTIVE)
+    assert all(c["multiplier"] == 0.0 for c in ol["constraints"])
     assert ol["gap"] == pytest.approx(ol["efficiency_open_loop"] - ol["efficiency_co_design"], abs=1e-15)
     assert ol["efficiency_open_loop"] < 1.0
     values = np.array([c["value"] for c in ol["constraints"]])
@@ -75,3 +80,18 @@ def test_known_sea_beats_the_motion_sensor_and_the_bound_is_the_best_command_run
     sm = ol["standard_model"]
     assert sm["open_loop"]["efficiency"] > sm["co_design"]["efficiency"]
     assert sm["gap"] == pytest.approx(ol["gap"], abs=1e-3)
+
+
+def test_a_binding_constraint_hands_the_command_to_ipopt(bound, monkeypatch):
+    """When a dynamic constraint is within INACTIVE of its limit at the least-squares command,
+    IPOPT solves the constrained NLP from it (here INACTIVE raised past the efficiency's own
+    slack of about 0.1, two IPOPT iterations): the method says so and the command kept still
+    meets every constraint and is no worse than the known-sea start."""
+    import winchopt.codesign.openloop as ol_mod
+
+    est, v, g, _ = bound
+    monkeypatch.setattr(ol_mod, "INACTIVE", 1.0)
+    ol = ol_mod.open_loop_bound(est, v, g, length=2.0, max_iter=2)
+    assert "a constraint binds there: IPOPT on the constrained NLP from it" in ol["method"]
+    assert ol["iterations"] <= 2 and max(c["value"] for c in ol["constraints"]) <= 1e-6
+    assert ol["efficiency_open_loop"] >= ol["efficiency_known_sea_start"]

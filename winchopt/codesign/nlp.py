@@ -169,7 +169,7 @@ def _speed_case(est, name: str, settings):
 
 
 def dynamic_function(est, *, seeds=SEEDS, length=LENGTH, settings=None, gains=None, rtol=1e-6, atol=1e-6, signals=(),
-                     knots: int = 0, compiled: bool = True):
+                     knots: int = 0, compiled: bool = True, residuals: bool = False):
     """A CasADi Function u -> (efficiency per realisation, KS of every path constraint per
     realisation, relief fraction per realisation) with u the scaled VARIABLES, and the
     sequential reference (params, gains).  Exact derivatives through CVODES sensitivities.
@@ -177,7 +177,10 @@ def dynamic_function(est, *, seeds=SEEDS, length=LENGTH, settings=None, gains=No
     reference [m/s] at evenly spaced knots over the run, linear between them (the open-loop
     bound, winchopt.codesign.openloop).  ``compiled``: the integrators compiled to machine code
     (winchopt.dynamics.simulate.jit_options; the same numbers, about four times faster), where
-    a C compiler is found."""
+    a C compiler is found.  ``signals``: model outputs sampled over the duty (t >= the window's
+    start) as further outputs; ``residuals`` (sea realisations): last, the efficiency's
+    residuals (z_k - mean z) / sqrt(sum z_h^2) over the window, whose 2-norm is 1 - the
+    efficiency (the open-loop bound's least squares)."""
     import casadi as ca
 
     from ..dynamics.model import build
@@ -212,7 +215,7 @@ def dynamic_function(est, *, seeds=SEEDS, length=LENGTH, settings=None, gains=No
     tol = 0.5 * s.pump_pressure_band
     band = p.p_max - p.p_min
     U = ca.MX.sym("U", len(VARIABLES) + knots)
-    effs, kss, reliefs, names, extra = [], [], [], [], []
+    effs, kss, reliefs, names, extra, resid = [], [], [], [], [], []
     for seed in seeds:
         speed_case = seed in SPEED_CASES
         if speed_case:  # the full-speed hoist or pay-out load case, as winchopt.dynamics.verify runs it
@@ -297,10 +300,14 @@ def dynamic_function(est, *, seeds=SEEDS, length=LENGTH, settings=None, gains=No
         relief = ca.DM(-1.0) if speed_case else E[0] / (E[1] + E[2]) / RELIEF_ENERGY_LIMIT - 1.0
         effs.append(eff)
         extra += [row(name, duty) for name in signals]
+        if residuals and not speed_case:
+            resid.append(((z - mean) / ca.sqrt(ca.sum2(zh**2))).T)
         kss.append(ca.vertcat(*ks))
         reliefs.append(relief)
-    fun = ca.Function("codesign_dynamics", [U], [ca.vertcat(*effs), ca.vertcat(*kss), ca.vertcat(*reliefs), *extra],
-                      ["u"], ["efficiency", "ks", "relief"] + [f"signal_{k}" for k in range(len(extra))])
+    tail = [ca.vertcat(*resid)] if residuals else []
+    fun = ca.Function("codesign_dynamics", [U], [ca.vertcat(*effs), ca.vertcat(*kss), ca.vertcat(*reliefs), *extra, *tail],
+                      ["u"], ["efficiency", "ks", "relief"] + [f"signal_{k}" for k in range(len(extra))]
+                      + (["residual"] if residuals else []))
     return fun, names, ref, p, g0
 
 

@@ -398,7 +398,9 @@ REPAIR_MARGINS = ("accumulator_margin", "speed_margin", "torque_margin", "pump_f
 
 
 OPEN_LOOP_ITERATIONS = 30
-"""IPOPT iterations allowed the open-loop bound (each an adjoint integration of the window)."""
+"""Residual evaluations allowed the open-loop bound's least squares (a Jacobian, 65 forward
+sensitivity directions, at most one an evaluation; the 10 t bound converges in 7 Jacobians and
+18 evaluations), and IPOPT iterations when a constraint binds there."""
 OPEN_LOOP_LENGTH = 10.0
 """Seconds of full sea of the open-loop bound's realisation [s] (65 knots at Tp 10 s; 30 s
 takes three times as long for the same picture)."""
@@ -464,9 +466,11 @@ def co_design_text(cd: dict[str, Any]) -> str:
     ol = cd.get("open_loop")
     if ol:
         sm = ol["standard_model"]
+        from .openloop import method_text
+
         lines.append(f"open-loop bound (line-speed reference free, sea known, seed {ol['seed']}, {ol['length']:g} s of full sea, "
-                     f"{ol['knots']} knots, {ol['status']} after {ol['iterations']} iterations): efficiency "
-                     f"{100 * ol['efficiency_open_loop']:.2f} % against the co-designed controller's {100 * ol['efficiency_co_design']:.2f} %, "
-                     f"gap {100 * ol['gap']:.2f} points; on the standard model {100 * sm['open_loop']['efficiency']:.2f} % against "
-                     f"{100 * sm['co_design']['efficiency']:.2f} % (gap {100 * sm['gap']:.2f} points)")
+                     f"{ol['knots']} knots; {method_text(ol)}): efficiency "
+                     f"{100 * ol['efficiency_open_loop']:.3f} % against the co-designed controller's {100 * ol['efficiency_co_design']:.3f} %, "
+                     f"gap {100 * ol['gap']:.2f} points; on the standard model {100 * sm['open_loop']['efficiency']:.3f} % against "
+                     f"{100 * sm['co_design']['efficiency']:.3f} % (gap {100 * sm['gap']:.2f} points)")
     return "\n".join(lines)

@@ -234,10 +234,12 @@ def co_design_sheet(ws, cd: dict[str, Any]) -> None:
         row += 2
         _section(ws, row, "Open-loop bound (line-speed reference free, the sea known in advance)", ncol)
         row += 1
-        _note(ws, row, f"seed {ol['seed']}, {ol['length']:g} s of full sea, {ol['knots']} knots, IPOPT {ol['status']} after "
-                       f"{ol['iterations']} iterations: efficiency {100 * ol['efficiency_open_loop']:.2f} % against the "
-                       f"co-designed controller's {100 * ol['efficiency_co_design']:.2f} %, gap {100 * ol['gap']:.2f} points"
-                       + (f" (start: the true heave speed handed to the loop, {100 * ol['efficiency_known_sea_start']:.2f} %)"
+        from ..codesign.openloop import method_text
+
+        _note(ws, row, f"seed {ol['seed']}, {ol['length']:g} s of full sea, {ol['knots']} knots, {method_text(ol)}: "
+                       f"efficiency {100 * ol['efficiency_open_loop']:.3f} % against the "
+                       f"co-designed controller's {100 * ol['efficiency_co_design']:.3f} %, gap {100 * ol['gap']:.2f} points"
+                       + (f" (start: the true heave speed handed to the loop, {100 * ol['efficiency_known_sea_start']:.3f} %)"
                           if "efficiency_known_sea_start" in ol else ""), ncol)
     ws.freeze_panes = "A4"
     _print_setup(ws, ncol, row, landscape=True)
