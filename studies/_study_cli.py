@@ -46,3 +46,18 @@ def run(args, title: str, stem: str, x: str, by: list[str] | None = None, split:
 
 def main(fn):
     sys.exit(fn())
+
+
+def main_guarded(fn, name: str):
+    """sys.exit(fn()), bad input (InputError, OutputError, an unreadable or malformed file) as
+    one line on stderr and exit status 2."""
+    import json
+
+    from winchopt.errors import OutputError
+    from winchopt.requirements import InputError
+
+    try:
+        sys.exit(fn())
+    except (InputError, OutputError, OSError, json.JSONDecodeError) as exc:
+        print(f"{name}: {exc}", file=sys.stderr)
+        sys.exit(2)

@@ -119,11 +119,7 @@ def _plot(df, path) -> None:
 
 
 if __name__ == "__main__":
-    from winchopt.errors import OutputError
-    from winchopt.requirements import InputError
+    sys.path.insert(0, str(HERE))  # the studies' shared helpers beside it
+    from _study_cli import main_guarded
 
-    try:
-        sys.exit(main())
-    except (InputError, OutputError, OSError, json.JSONDecodeError) as exc:  # bad input: one line, exit 2
-        print(f"codesign_held_out: {exc}", file=sys.stderr)
-        sys.exit(2)
+    main_guarded(main, "codesign_held_out")

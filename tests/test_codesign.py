@@ -237,6 +237,45 @@ def test_a_design_that_fails_the_hoist_has_no_weather_window(optimum):
     assert row.hs_max == 0.0 and row.evaluations == 0 and row.governing == failed
 
 
+
+def _operability_json(argv):
+    import contextlib
+    import io
+    import json
+
+    from winchopt.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        status = main(argv)
+    return status, (json.loads(out.getvalue()) if status == 0 else None), err.getvalue()
+
+
+@pytest.mark.slow
+def test_operability_of_a_co_designed_file_is_the_co_designed_designs(tmp_path):
+    """`winchopt operability --design` on a co-designed file (studies/codesign_10t.json) charts
+    the co-designed design with its controller and pump setting, as simulate and report run it;
+    --sequential the file's own design with tuned gains: at the same sea state (Tp 10 s, one
+    realisation of 5 s, Hs up to 1 m) the two efficiencies differ, and each chart says which
+    design it is.  --sequential on a file without a co-design is refused in one line."""
+    import json
+    from pathlib import Path
+
+    path = str(Path(__file__).resolve().parents[1] / "studies" / "codesign_10t.json")
+    small = ["--tp", "10s", "--hs-max", "1m", "--hs-tolerance", "0.5m", "--seeds", "1", "--length", "5s", "--json"]
+    status, co, _ = _operability_json(["operability", "--design", path, *small])
+    assert status == 0 and co["design_run"] == "the co-designed design and controller"
+    status, seq, _ = _operability_json(["operability", "--design", path, "--sequential", *small])
+    assert status == 0 and seq["design_run"] == "the sequential design, tuned gains"
+    e_co, e_seq = co["rows"][0]["efficiency"], seq["rows"][0]["efficiency"]
+    assert e_co == e_co and e_seq == e_seq and abs(e_co - e_seq) > 1e-6  # two different designs and controllers
+    data = json.loads(Path(path).read_text())
+    data.pop("co_design")
+    plain = tmp_path / "plain.json"
+    plain.write_text(json.dumps(data))
+    status, _, err = _operability_json(["operability", "--design", str(plain), "--sequential", *small])
+    assert status == 2 and err.count("\n") == 1 and "--sequential" in err and "no co-design" in err
+
 def _co_designed_file(tmp_path, est, *, kp_factor=1.5, horizon=0.04, extra_bottles=1, name="cd.json", edit=None):
     """A design file as ``size --co-design --out`` writes it: the sequential design, and a
     co_design block (codesign.run.co_design_block) naming it by its digest, with a co-designed

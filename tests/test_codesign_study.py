@@ -1,7 +1,8 @@
-"""studies/codesign_held_out.py and its committed outputs: the 10 t and 50 t co-designed design
-files it reads belong to this code (their designs estimate to the CSV's masses, the co-designed
-one passes every static rule at the designer's margins), a seed of the committed CSV is
-reproduced by running the script again, and bad input is one line with exit status 2."""
+"""studies/codesign_held_out.py, studies/codesign_operability.py and their committed outputs: the
+10 t and 50 t co-designed design files they read belong to this code (their designs estimate to
+the CSVs' masses, the co-designed one passes every static rule at the designer's margins), a
+seed and a peak period of the committed CSVs are reproduced by running them again, and bad
+input is one line with exit status 2."""
 from __future__ import annotations
 
 import json
@@ -74,3 +75,33 @@ def test_bad_input_is_one_line_exit_2(tmp_path, args, needle):
     r = subprocess.run([sys.executable, str(STUDIES / "codesign_held_out.py"), target, *args, "--out-dir", str(tmp_path)],
                        capture_output=True, text=True, cwd=tmp_path)
     assert r.returncode == 2 and needle in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+
+
+def test_committed_weather_windows():
+    """The committed operability CSV: both designs of both files over Tp 6..14 s; the co-designed
+    design's window is at least the sequential one's from Tp 9 s, wider where the sequential
+    design's ring pressure governs, and governed by the motor speed there."""
+    df = pd.read_csv(STUDIES / "codesign_operability.csv")
+    for name in FILES:
+        part = df[df["file"] == name]
+        seq = part[part["kind"] == "sequential"].set_index("tp_s")
+        co = part[part["kind"] == "co-design"].set_index("tp_s")
+        assert list(seq.index) == list(co.index) == [float(t) for t in range(6, 15)]
+        assert (co.loc[9.0:, "hs_max_m"] >= seq.loc[9.0:, "hs_max_m"]).all()
+        ring = seq.index[seq["governing"].str.contains("ring_pressure.min")]
+        assert len(ring) >= 5 and (co.loc[ring[ring >= 10.0], "hs_max_m"] > seq.loc[ring[ring >= 10.0], "hs_max_m"]).all()
+        assert co.loc[14.0, "governing"].endswith("sim.motor.speed")
+
+
+@pytest.mark.slow
+def test_a_committed_weather_window_is_reproduced():
+    """Tp 10 s of the 10 t co-designed design, charted again as the script charts it (the CLI's
+    defaults: two realisations of 30 s, bisection to 0.1 m)."""
+    from winchopt.operability import operability
+
+    _, runs = _load(FILES[0])
+    _, est, gains, settings = runs[1]
+    row = operability(est, [10.0], gains=gains, settings=settings).to_dict()["rows"][0]
+    old = pd.read_csv(STUDIES / "codesign_operability.csv")
+    old = old[(old["file"] == FILES[0]) & (old["kind"] == "co-design") & (old["tp_s"] == 10.0)].iloc[0]
+    assert row["hs_max"] == pytest.approx(old["hs_max_m"], abs=1e-9) and row["hs_fail"] == pytest.approx(old["hs_fail_m"], abs=1e-9)

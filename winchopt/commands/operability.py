@@ -23,14 +23,22 @@ def register(sub) -> None:
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--out", metavar="FILE", help="write the result JSON")
     p.add_argument("--plot", metavar="FILE", help="write the operability chart (.png, .pdf or .svg)")
+    p.add_argument("--sequential", action="store_true",
+                   help="with a co-designed design file (size --co-design --out): the chart of its sequential design "
+                        "with tuned gains instead of the co-designed design, controller and pump setting")
     p.add_argument("--force", action="store_true", help="overwrite existing output files")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
+    import os
+    import sys
+
     from .. import operability as op
+    from ..codesign.stored import requirements_of, settings_of, stored_co_design
+    from ..dynamics.params import ModelSettings
     from ..estimate import estimate
-    from ..fileio import check_targets, dumps_json, write_json
+    from ..fileio import check_targets, dumps_json, read_json, write_json
     from ..requirements import InputError
     from .common import parse_option
     from .estimate import load_design_file
@@ -53,16 +61,32 @@ def run(args) -> int:
         seeds = tuple(range(1, n + 1))
     if not tol < hs_high:
         raise InputError(f"--hs-tolerance: {tol:g} m must be below --hs-max {hs_high:g} m")
-    req, design = load_design_file(args.design)
+    data = read_json(args.design, "--design")
+    req, design = load_design_file(args.design, data=data)
     if req is None:
         raise InputError(f"--design: {args.design} has no 'requirements' object (write one with `winchopt size --out`)")
-    est = estimate(req, design)
-    result = op.operability(est, tps, seeds=seeds, length=length, hs_high=hs_high, tolerance=tol)
-    data = result.to_dict()
+    # a co-designed file's chart is its co-designed design's (as simulate and report run it),
+    # with its controller and pump setting; --sequential: the file's own design, tuned gains
+    stored, note = (None, None) if args.sequential else stored_co_design(data, args.design)
+    if args.sequential and stored_co_design(data, args.design)[0] is None:
+        raise InputError(f"--sequential: {args.design} has no co-design (needs a file of size --co-design --out)")
+    if note:
+        print(f"winchopt operability: note: {note}", file=sys.stderr)
+    if stored is not None:
+        est, gains, settings = (estimate(requirements_of(stored, req), stored.design), stored.gains,
+                                settings_of(stored, ModelSettings()))
+        which = "the co-designed design and controller"
+    else:
+        est, gains, settings = estimate(req, design), None, None
+        which = "the sequential design, tuned gains" if args.sequential else "the design, tuned gains"
+    result = op.operability(est, tps, seeds=seeds, length=length, hs_high=hs_high, tolerance=tol, gains=gains,
+                            settings=settings)
+    data = dict(result.to_dict(), design_run=which)
     if args.out:
         write_json(args.out, data, args.force)
     if args.plot:
         op.write_operability_plot(args.plot, result, args.force,
-                                  title=f"Operability, {req.swl / 1e3:g} t at {req.depth:g} m ({args.design})")
-    print(dumps_json(data), end="") if args.json else print(op.operability_text(result))
+                                  title=f"Operability, {req.swl / 1e3:g} t at {req.depth:g} m "
+                                        f"({os.path.basename(args.design)}: {which})")
+    print(dumps_json(data), end="") if args.json else print(f"{args.design}: {which}\n" + op.operability_text(result))
     return 0
