@@ -46,12 +46,18 @@ def designs_of(path: str):
                              settings_of(stored, ModelSettings()))]
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def files_parser(doc: str) -> argparse.ArgumentParser:
+    """The options of the studies of co-designed design files: the files, --out-dir, --force."""
+    ap = argparse.ArgumentParser(description=doc.split("\n\n")[0])
     ap.add_argument("designs", nargs="+", help="co-designed design files (size --co-design --out)")
-    ap.add_argument("--seeds", type=int, default=30, help="realisations per design (default 30, seeds 106 onwards)")
-    ap.add_argument("--out-dir", default=str(HERE), help="folder of the CSV and PNG (default: studies/)")
+    ap.add_argument("--out-dir", default=str(HERE), help="folder of the outputs (default: studies/)")
     ap.add_argument("--force", action="store_true", help="overwrite the committed outputs")
+    return ap
+
+
+def main() -> int:
+    ap = files_parser(__doc__)
+    ap.add_argument("--seeds", type=int, default=30, help="realisations per design (default 30, seeds 106 onwards)")
     args = ap.parse_args()
     import numpy as np
     import pandas as pd

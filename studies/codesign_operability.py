@@ -8,7 +8,6 @@ lines.
 """
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -24,14 +23,11 @@ def chart(est, gains, settings):
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("designs", nargs="+", help="co-designed design files (size --co-design --out)")
-    ap.add_argument("--out-dir", default=str(HERE), help="folder of the CSV and PNG (default: studies/)")
-    ap.add_argument("--force", action="store_true", help="overwrite the committed outputs")
-    args = ap.parse_args()
+    from codesign_held_out import designs_of, files_parser
+
+    args = files_parser(__doc__).parse_args()
     import pandas as pd
 
-    from codesign_held_out import designs_of
     from winchopt.codesign.run import side_by_side
     from winchopt.fileio import check_target, write_atomic
 
