@@ -119,6 +119,13 @@ def _plot(df, path) -> None:
         ax.set_ylabel("compensation efficiency [%]")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="lower left")
+    save_figure(fig, path)
+
+
+def save_figure(fig, path) -> None:
+    """Write a study's figure as PNG to ``path`` (write_atomic's temporary file) and close it."""
+    import matplotlib.pyplot as plt
+
     fig.tight_layout()
     fig.savefig(path, dpi=110, format="png")
     plt.close(fig)

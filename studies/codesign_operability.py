@@ -61,6 +61,7 @@ def _plot(df, path) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from codesign_held_out import save_figure
 
     files = list(dict.fromkeys(df["file"]))
     fig, axes = plt.subplots(1, len(files), figsize=(6.2 * len(files), 4.4), squeeze=False)
@@ -77,9 +78,7 @@ def _plot(df, path) -> None:
         ax.set_ylim(bottom=0.0)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="upper left")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110, format="png")
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 if __name__ == "__main__":

@@ -461,7 +461,7 @@ def _solve(est, fun, names, ref, p, seeds, max_iter, objective_value, ipopt_opti
         if best is not None:
             k, _, xb, _, lam, lam_x = best
             # its constraints evaluated again at its point (not taken from the callback's copy)
-            g_at = np.array(ca.Function("g", [U, eta], [g])(xb[: len(VARIABLES)], xb[-1])).ravel()
+            g_at = np.array(fg(xb[: len(VARIABLES)], xb[-1])[1]).ravel()
             if g_at.max() <= FEASIBLE_TOL:
                 x, gv, ok = xb[: len(VARIABLES)], g_at, True
                 # a KKT point within IPOPT's acceptable tolerance, on its own gradients, is a
@@ -532,6 +532,11 @@ FEASIBLE_TOL = 1e-6
 constr_viol_tol here)."""
 
 
+def _feasible(row, tol: float) -> bool:
+    """Whether an IterateLog row's constraints all hold within ``tol`` (g <= tol)."""
+    return row[2].size == 0 or row[2].max() <= tol
+
+
 class IterateLog:
     """IPOPT's iterates (f, x, g, lam_g, lam_x) through nlpsol's iteration_callback, a CasADi Callback
     built on first use: when IPOPT stops without a solution (its L-BFGS steps can leave a
@@ -554,7 +559,7 @@ class IterateLog:
         if self.stop is None or self.stopped is not None or len(self.rows) < 2:
             return False
         prev, cur = self.rows[-2], self.rows[-1]
-        if not (cur[2].size and cur[2].max() > FEASIBLE_TOL) or (prev[2].size and prev[2].max() > FEASIBLE_TOL):
+        if _feasible(cur, FEASIBLE_TOL) or not _feasible(prev, FEASIBLE_TOL):
             return False
         if self.stop(prev):
             self.stopped = len(self.rows) - 2
@@ -563,7 +568,7 @@ class IterateLog:
 
     def best_feasible(self, tol: float):
         """(iteration, f, x, g, lam_g, lam_x) of the feasible iterate of least f, or None."""
-        ok = [(k, *r) for k, r in enumerate(self.rows) if r[2].size == 0 or r[2].max() <= tol]
+        ok = [(k, *r) for k, r in enumerate(self.rows) if _feasible(r, tol)]
         return min(ok, key=lambda r: r[1]) if ok else None
 
     def improvement(self, tol: float):

@@ -86,7 +86,7 @@ def open_loop_bound(est, variables: dict[str, float], gains, *, seed: int = 11, 
     status, iterations, source = ("Solve_Succeeded" if sol.status > 0 else "Maximum_Iterations_Exceeded"), int(sol.njev), \
         "Gauss-Newton"
     if gv.max() > -INACTIVE:  # a dynamic constraint binds or fails at the least-squares command
-        x, best, gv, lam, status, iterations, source = _constrained(fun, u_design, knots, need, x, max_iter, bound)
+        x, best, gv, lam, status, iterations, source = _constrained(U, eff, g, x, max_iter, bound)
         method += f"; a constraint binds there: IPOPT on the constrained NLP from it ({status})"
     # both commands are attainable: the better of the start and the result is the bound
     if e_start > best and g_start.max() <= 0.0:
@@ -114,20 +114,17 @@ INACTIVE = 1e-3
 must stay to be taken as the constrained problem's KKT point with zero multipliers."""
 
 
-def _constrained(fun, u_design, knots, need, x0, max_iter, bound):
-    """IPOPT (L-BFGS, CVODES adjoint gradients) on max efficiency s.t. the dynamic constraints
-    from the command ``x0`` (scaled knots): (command, efficiency, g, multipliers, status,
-    iterations, source), its best feasible iterate kept when it beats the last one (L-BFGS on
-    the knots oscillates)."""
+def _constrained(U, eff, g, x0, max_iter, bound):
+    """IPOPT (L-BFGS, CVODES adjoint gradients) on max efficiency ``eff`` s.t. the dynamic
+    constraints ``g`` <= 0 over the scaled knots ``U`` (open_loop_bound's expressions) from the
+    command ``x0``: (command, efficiency, g, multipliers, status, iterations, source), its best
+    feasible iterate kept when it beats the last one (L-BFGS on the knots oscillates)."""
     import casadi as ca
 
     from ..dynamics.simulate import jit_workdir
     from .nlp import FEASIBLE_TOL, IterateLog
 
-    U = ca.MX.sym("U", knots)
-    eff, ks, relief = fun(ca.vertcat(ca.DM(u_design), COMMAND_SCALE * U))[:3]
-    g = ca.vertcat(need - eff, ks, relief)
-    log = IterateLog(knots, int(g.numel()))
+    log = IterateLog(int(U.numel()), int(g.numel()))
     with jit_workdir():  # the compiled integrator's adjoint, for the gradients, is compiled here
         solver = ca.nlpsol("openloop", "ipopt", {"x": U, "f": -eff[0], "g": g},
                            {"iteration_callback": log.callback(), "ipopt.print_level": 0, "print_time": False,

@@ -97,6 +97,25 @@ def requirements_of(stored: StoredCoDesign | None, req):
     return replace(req, **stored.margins)
 
 
+def stored_of_file(data, path, command: str) -> StoredCoDesign | None:
+    """stored_co_design of a design file for ``winchopt <command>``, its note (a co-design that
+    belongs to another design) printed on stderr."""
+    stored, note = stored_co_design(data, path)
+    if note:
+        import sys
+
+        print(f"winchopt {command}: note: {note}", file=sys.stderr)
+    return stored
+
+
+def estimate_of(stored: StoredCoDesign | None, req, design):
+    """The estimate a command runs for a design file: the co-designed design at the designer's
+    margins (requirements_of) when ``stored``, else the file's ``design`` at ``req``."""
+    from ..estimate import estimate
+
+    return estimate(req, design) if stored is None else estimate(requirements_of(stored, req), stored.design)
+
+
 def settings_of(stored: StoredCoDesign | None, settings):
     """``settings`` (ModelSettings) with the co-designed pump setting, unless they give one."""
     if stored is None or stored.pump_setting is None or settings.pump_setpoint is not None:

@@ -32,12 +32,10 @@ def register(sub) -> None:
 
 def run(args) -> int:
     import os
-    import sys
 
     from .. import operability as op
-    from ..codesign.stored import requirements_of, settings_of, stored_co_design
+    from ..codesign.stored import estimate_of, settings_of, stored_of_file
     from ..dynamics.params import ModelSettings
-    from ..estimate import estimate
     from ..fileio import check_targets, dumps_json, read_json, write_json
     from ..requirements import InputError
     from .common import parse_option
@@ -67,17 +65,16 @@ def run(args) -> int:
         raise InputError(f"--design: {args.design} has no 'requirements' object (write one with `winchopt size --out`)")
     # a co-designed file's chart is its co-designed design's (as simulate and report run it),
     # with its controller and pump setting; --sequential: the file's own design, tuned gains
-    stored, note = (None, None) if args.sequential else stored_co_design(data, args.design)
-    if args.sequential and stored_co_design(data, args.design)[0] is None:
-        raise InputError(f"--sequential: {args.design} has no co-design (needs a file of size --co-design --out)")
-    if note:
-        print(f"winchopt operability: note: {note}", file=sys.stderr)
+    stored = stored_of_file(data, args.design, "operability")
+    if args.sequential:
+        if stored is None:
+            raise InputError(f"--sequential: {args.design} has no co-design (needs a file of size --co-design --out)")
+        stored = None
+    est = estimate_of(stored, req, design)
     if stored is not None:
-        est, gains, settings = (estimate(requirements_of(stored, req), stored.design), stored.gains,
-                                settings_of(stored, ModelSettings()))
-        which = "the co-designed design and controller"
+        gains, settings, which = stored.gains, settings_of(stored, ModelSettings()), "the co-designed design and controller"
     else:
-        est, gains, settings = estimate(req, design), None, None
+        gains, settings = None, None
         which = "the sequential design, tuned gains" if args.sequential else "the design, tuned gains"
     result = op.operability(est, tps, seeds=seeds, length=length, hs_high=hs_high, tolerance=tol, gains=gains,
                             settings=settings)

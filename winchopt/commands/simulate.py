@@ -92,7 +92,6 @@ def _estimate(args):
     override its requirements; a co-designed file, ``size --co-design --out``, gives the
     co-designed design and controller unless --sequential), or sized first from the
     requirements (--swl)."""
-    from ..estimate import estimate
     from ..fileio import read_json
     from ..requirements import InputError
     from .common import requirements_from_args
@@ -102,17 +101,10 @@ def _estimate(args):
         data = read_json(args.design, "--design")
         base_req, design = load_design_file(args.design, data=data)
         req = requirements_from_args(args, base_req)
-        if not args.sequential:
-            from ..codesign.stored import requirements_of, stored_co_design
+        from ..codesign.stored import estimate_of, stored_of_file
 
-            stored, note = stored_co_design(data, args.design)
-            if note:
-                import sys
-
-                print(f"winchopt simulate: note: {note}", file=sys.stderr)
-            if stored is not None:
-                return estimate(requirements_of(stored, req), stored.design), stored
-        return estimate(req, design), None
+        stored = None if args.sequential else stored_of_file(data, args.design, "simulate")
+        return estimate_of(stored, req, design), stored
     if args.sequential:
         raise InputError("--sequential: needs --design FILE (a co-designed design file)")
     if args.swl is None:
